@@ -1,0 +1,101 @@
+"""The closed loop of the HSMC family on the analytic plant, compiled end to end.
+
+This is the fast path of :mod:`auv_mujoco.runner`: the same compiled kernels that the
+stepwise runner calls one at a time (plant RK4 step, nominal model, control law, observer),
+composed in one numba loop so that no Python runs per step. The stepwise runner gives the
+same trajectory bit for bit (``tests/test_runner.py``).
+
+Per control step k (t_k = k dt_c): check the state; evaluate the reference; the controller
+computes tau from the measured state (zero-order hold); record; integrate ``n_sub`` RK4
+physics steps with tau held and the disturbance evaluated at the stage times.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from auv_mujoco.model4dof import ModelArrays, nominal_f, rk4_step
+from auv_mujoco.signals import disturbance_force, reference_at
+from controllers.hsmc import HsmcArrays, hsmc_law
+from controllers.nn_observer import ObserverArrays, ObserverState, adaptive_hsmc_step
+
+# Divergence causes (index into CAUSES).
+OK, NON_FINITE_STATE, POSITION_BOUND, VELOCITY_BOUND, WEIGHT_BOUND, NON_FINITE_TAU = range(6)
+CAUSES = (
+    "",
+    "state became non-finite",
+    "position left the bound limits.position_m",
+    "velocity left the bound limits.velocity",
+    "observer weight norm left the bound limits.weight_norm",
+    "control force became non-finite",
+)
+
+
+@njit(cache=True)
+def check_state(x: np.ndarray, limits: np.ndarray) -> int:
+    """Divergence code of a plant state ``[eta, nu, ...]`` against ``[pos, vel, weights]``."""
+    for i in range(8):
+        if not np.isfinite(x[i]):
+            return NON_FINITE_STATE
+    for i in range(3):
+        if abs(x[i]) > limits[0]:
+            return POSITION_BOUND
+    for i in range(4, 8):
+        if abs(x[i]) > limits[1]:
+            return VELOCITY_BOUND
+    return OK
+
+
+@njit(cache=True)
+def simulate_hsmc_analytic(model: ModelArrays, f2_printed: bool, ca: HsmcArrays, oa: ObserverArrays,
+                           ost: ObserverState, use_observer: bool, ref: np.ndarray, dist: np.ndarray,
+                           dist_body: bool, x: np.ndarray, dt_c: float, n_sub: int, n_steps: int,
+                           limits: np.ndarray, out_x: np.ndarray, out_tau: np.ndarray,
+                           out_diag: np.ndarray, out_ref: np.ndarray, out_dist: np.ndarray
+                           ) -> tuple[int, int]:
+    """Run the loop; ``x`` (the plant state) is advanced in place.
+
+    Writes samples 0..n-1 into the ``out_*`` arrays (each with ``n_steps + 1`` rows) and
+    returns ``(n, cause)``; ``cause`` is ``OK`` when the run reached its end.
+    ``out_ref`` rows are ``[eta_d (4), eta_d_dot (4)]``.
+    """
+    buf = np.zeros((6, x.shape[0] + 3))
+    work = np.zeros(12)
+    f1 = np.zeros(2)
+    f2 = np.zeros(2)
+    tau = np.zeros(2)
+    diag = np.full(out_diag.shape[1], np.nan)
+    eta_d = np.zeros(4)
+    eta_d_dot = np.zeros(4)
+    h = dt_c / n_sub
+    for k in range(n_steps + 1):
+        t = k * dt_c
+        code = check_state(x, limits)
+        if code != OK:
+            return k, code
+        reference_at(ref, t, eta_d, eta_d_dot)
+        eta = x[0:4]
+        nu = x[4:8]
+        nominal_f(model, nu, f2_printed, work, f1, f2)
+        if use_observer:
+            adaptive_hsmc_step(ca, oa, ost, dt_c, eta, nu, eta_d, eta_d_dot, f1, tau, diag)
+        else:
+            hsmc_law(ca, eta, nu, eta_d, eta_d_dot, f1, f2, tau, diag)
+        if not (np.isfinite(tau[0]) and np.isfinite(tau[1])):
+            return k, NON_FINITE_TAU
+        if use_observer and not diag[6] <= limits[2]:
+            return k, WEIGHT_BOUND
+        out_x[k, :] = x
+        out_tau[k, :] = tau
+        out_diag[k, :] = diag
+        out_ref[k, 0:4] = eta_d
+        out_ref[k, 4:8] = eta_d_dot
+        dx, dy = disturbance_force(dist, dist_body, t, x[3])
+        out_dist[k, 0] = dx
+        out_dist[k, 1] = dy
+        if k == n_steps:
+            break
+        for j in range(n_sub):
+            rk4_step(model, x, t + j * h, h, tau, dist, dist_body, buf)
+    return n_steps + 1, OK

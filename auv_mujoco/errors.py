@@ -1,0 +1,9 @@
+"""Errors that the command line reports as one line on stderr with exit code 2."""
+
+
+class ConfigError(ValueError):
+    """Bad user input: an unknown name, a malformed file, a non-physical value, a bad path.
+
+    The message names what is wrong and where (file and field); the command line prints it
+    on one line and exits with status 2, without a traceback.
+    """
