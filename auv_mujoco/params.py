@@ -147,6 +147,8 @@ class ObserverParams:
 
 def _require_finite(obj: Any) -> None:
     for f in fields(obj):
+        if "choices" in f.metadata:
+            continue
         value = getattr(obj, f.name)
         for x in _flatten(value):
             if isinstance(x, bool) or not isinstance(x, int | float):
@@ -156,8 +158,6 @@ def _require_finite(obj: Any) -> None:
 
 
 def _flatten(value: Any) -> list[Any]:
-    if isinstance(value, str):
-        return []
     if isinstance(value, tuple | list):
         return [x for item in value for x in _flatten(item)]
     return [value]

@@ -1,0 +1,172 @@
+"""The ``auv-testbed`` command line.
+
+Bad input (unknown names, malformed files, non-physical values, unwritable paths) is reported
+as one line on stderr with exit status 2 and no traceback; nothing is left half-written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import NoReturn
+
+from auv_mujoco import params as P
+from auv_mujoco.errors import ConfigError
+
+PROG = "auv-testbed"
+CONTROLLER_NAMES = ("adaptive-hsmc", "ideal-hsmc")
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line on stderr, exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``message`` on one line and exit with status 2."""
+        sys.stderr.write(f"{PROG}: error: {message} (see {self.prog} --help)\n")
+        raise SystemExit(2)
+
+
+def _add_param_options(p: argparse.ArgumentParser, *, gains_required: bool) -> None:
+    p.add_argument("--params", required=True, metavar="NAME|FILE",
+                   help="vehicle parameters: paper-printed, paper-corrected, or a TOML file")
+    p.add_argument("--gains", required=gains_required, default="paper-text", metavar="NAME|FILE",
+                   help="HSMC gains: paper-text (Sec. 4), paper-table (Table 2), or a TOML file"
+                   + ("" if gains_required else " (default: paper-text)"))
+    p.add_argument("--observer", default=P.DEFAULT_OBSERVER, metavar="NAME|FILE",
+                   help="NN observer: paper-corrected (default, A_c negated, erratum E-AC), "
+                   "paper-printed, or a TOML file")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The parser with all subcommands."""
+    parser = _Parser(prog=PROG, description=(
+        "Validation testbed for underwater-vehicle controllers: reruns the experiments of "
+        "Vu et al. 2021 (adaptive hierarchical sliding-mode control with an NN observer) and "
+        "sets each claim of the paper beside what is measured."))
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    run = sub.add_parser("run", help="run one scenario and write trajectory, config and metrics",
+                         description="Simulate one closed-loop scenario. Writes DIR/trajectory.npz, "
+                         "DIR/config.json and DIR/metrics.json.")
+    run.add_argument("--scenario", required=True, metavar="NAME|FILE",
+                     help="paper-s1, paper-s2, paper-s3, or a scenario TOML file (docs/scenarios.md)")
+    _add_param_options(run, gains_required=True)
+    run.add_argument("--controller", required=True, choices=CONTROLLER_NAMES,
+                     help="adaptive-hsmc (NN estimate of f2) or ideal-hsmc (the model's f2)")
+    run.add_argument("--plant", default="analytic", help="plant to simulate (default: analytic)")
+    run.add_argument("--out", required=True, type=Path, metavar="DIR", help="output directory")
+
+    audit = sub.add_parser("audit", help="check a parameter set for the model's structural properties",
+                           description="Generic checks of the model and controller for any "
+                           "parameter set. Exit 0 when every check passes, 1 when any fails.")
+    _add_param_options(audit, gains_required=False)
+    audit.add_argument("--scenario", default="paper-s2", metavar="NAME|FILE",
+                       help="scenario for the heave and reaching checks (default: paper-s2)")
+    audit.add_argument("--json", action="store_true", help="print JSON instead of a table")
+
+    rep = sub.add_parser("reproduce", help="rerun the paper's experiments and judge its claims",
+                         description="Runs S1-S3 x {paper-printed, paper-corrected} x "
+                         "{paper-text, paper-table} with the adaptive HSMC, plus each scenario "
+                         "with the printed observer, in parallel; writes claims.md, claims.json "
+                         "and one directory per run.")
+    rep.add_argument("--out", type=Path, default=Path("runs/reproduce"), metavar="DIR",
+                     help="output directory (default: runs/reproduce)")
+    rep.add_argument("--workers", type=int, default=None, metavar="N",
+                     help="worker processes (default: the number of cores)")
+    rep.add_argument("--plants", nargs="+", default=["analytic"], metavar="PLANT",
+                     help="plants to run (default: analytic)")
+    return parser
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from auv_mujoco.atomic import commit_output_dir, discard_output_dir, prepare_output_dir
+    from auv_mujoco.experiment import execute, write_run
+    from auv_mujoco.plants import PLANT_FACTORIES
+    from auv_mujoco.runner import RunSpec
+    from auv_mujoco.scenarios import resolve_scenario
+
+    scenario, sc_src = resolve_scenario(args.scenario)
+    vehicle, v_src = P.resolve(P.VehicleParams, args.params)
+    gains, g_src = P.resolve(P.HsmcGains, args.gains)
+    observer, o_src = P.resolve(P.ObserverParams, args.observer)
+    if args.plant not in PLANT_FACTORIES:
+        raise ConfigError(f"unknown plant '{args.plant}': expected one of {', '.join(PLANT_FACTORIES)}")
+    spec = RunSpec(scenario=scenario, vehicle=vehicle, gains=gains, observer=observer,
+                   controller=args.controller, plant=args.plant,
+                   sources={"scenario": sc_src, "vehicle": v_src, "gains": g_src, "observer": o_src})
+    tmp = prepare_output_dir(args.out)
+    try:
+        result = execute(spec)
+        write_run(tmp, result)
+        commit_output_dir(tmp, args.out)
+    except BaseException:
+        discard_output_dir(tmp)
+        raise
+    m = result.metrics
+    end = "" if m["status"] == "ok" else f": {m['cause']}"
+    print(f"{m['status']}{end}; t_end = {m['t_end']:.3f} s, wall {result.wall_s:.2f} s -> {args.out}")
+    return 0
+
+
+def _cmd_audit(args: argparse.Namespace) -> int:
+    from auv_mujoco import audit
+    from auv_mujoco.scenarios import resolve_scenario
+
+    vehicle, _ = P.resolve(P.VehicleParams, args.params)
+    gains, _ = P.resolve(P.HsmcGains, args.gains)
+    observer, _ = P.resolve(P.ObserverParams, args.observer)
+    scenario, _ = resolve_scenario(args.scenario)
+    report = audit.run_audit(vehicle, gains, observer, scenario)
+    if args.json:
+        print(json.dumps(report.to_dict(), indent=2))
+    else:
+        print(audit.format_table(report))
+    return 0 if report.passed else 1
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from auv_mujoco.plants import PLANT_FACTORIES
+    from auv_mujoco.reproduce import run_reproduce
+
+    for plant in args.plants:
+        if plant not in PLANT_FACTORIES:
+            raise ConfigError(f"unknown plant '{plant}': expected one of {', '.join(PLANT_FACTORIES)}")
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers must be at least 1, got {args.workers}")
+    start = time.perf_counter()
+    summary = run_reproduce(args.out, plants=args.plants, workers=args.workers)
+    held = sum(r["verdict"] == "holds" for row in summary["claims"] for r in row["results"].values())
+    total = sum(len(row["results"]) for row in summary["claims"])
+    print((args.out / "claims.md").read_text())
+    print(f"{held} of {total} claim checks hold; {len(summary['runs'])} runs in "
+          f"{time.perf_counter() - start:.1f} s. Results: {args.out}/claims.md, "
+          f"{args.out}/claims.json")
+    return 0
+
+
+COMMANDS = {"run": _cmd_run, "audit": _cmd_audit, "reproduce": _cmd_reproduce}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``auv-testbed``; returns the exit status."""
+    args = build_parser().parse_args(argv)
+    try:
+        return COMMANDS[args.command](args)
+    except ConfigError as exc:
+        sys.stderr.write(f"{PROG}: error: {exc}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write(f"{PROG}: interrupted\n")
+        return 130
+    except BrokenPipeError:  # e.g. piped into `head`: stop quietly
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - keep Python from flushing into the pipe
+        return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
