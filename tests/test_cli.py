@@ -153,3 +153,17 @@ def test_reproduce_writes_claims_for_every_configuration(tmp_path: Path) -> None
     # depth is never held: the heave invariant (PAPER_NOTES) makes every depth claim fail
     depth = [r for r in summary["claims"] if r["id"] in ("s1-z-settling", "s3-z-settling")]
     assert all(v["verdict"] == "fails" for r in depth for v in r["results"].values())
+
+
+def test_audit_exit_codes_and_json(tmp_path: Path) -> None:
+    printed = cli("audit", "--params", "paper-printed", "--observer", "paper-printed", "--json")
+    assert printed.returncode == 1
+    report = json.loads(printed.stdout)
+    failed = {c["name"] for c in report["checks"] if not c["passed"]}
+    assert {"inertia_positive", "mass_matrix_symmetric", "mass_matrix_positive_definite",
+            "observer_ac_hurwitz"} <= failed
+    # a scenario that asks for no depth change and has no disturbance: every check passes
+    level = _bad_file(tmp_path, "level.toml", '[reference]\nx = 3.0\ny = 1.0\nz = 0.0\npsi = 0.2\n')
+    clean = cli("audit", "--params", "paper-corrected", "--scenario", level)
+    assert clean.returncode == 0, clean.stdout
+    assert "14/14 checks pass" in clean.stdout
