@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from auv_mujoco.model4dof import ModelArrays, nominal_f, rk4_step
+from auv_mujoco.model4dof import ModelArrays, nominal_f, rk4_step_in_current
 from auv_mujoco.signals import disturbance_force, reference_at
 from controllers.hsmc import HsmcArrays, hsmc_law
 from controllers.nn_observer import ObserverArrays, ObserverState, adaptive_hsmc_step
@@ -50,7 +50,7 @@ def check_state(x: np.ndarray, limits: np.ndarray) -> int:
 @njit(cache=True)
 def simulate_hsmc_analytic(model: ModelArrays, f2_printed: bool, ca: HsmcArrays, oa: ObserverArrays,
                            ost: ObserverState, use_observer: bool, ref: np.ndarray, dist: np.ndarray,
-                           dist_body: bool, x: np.ndarray, dt_c: float, n_sub: int, n_steps: int,
+                           dist_body: bool, current: np.ndarray, x: np.ndarray, dt_c: float, n_sub: int, n_steps: int,
                            limits: np.ndarray, out_x: np.ndarray, out_tau: np.ndarray,
                            out_diag: np.ndarray, out_ref: np.ndarray, out_dist: np.ndarray
                            ) -> tuple[int, int]:
@@ -58,9 +58,10 @@ def simulate_hsmc_analytic(model: ModelArrays, f2_printed: bool, ca: HsmcArrays,
 
     Writes samples 0..n-1 into the ``out_*`` arrays (each with ``n_steps + 1`` rows) and
     returns ``(n, cause)``; ``cause`` is ``OK`` when the run reached its end.
-    ``out_ref`` rows are ``[eta_d (4), eta_d_dot (4)]``.
+    ``out_ref`` rows are ``[eta_d (4), eta_d_dot (4)]``. ``current`` holds the world-frame current
+    per physics step (one row: constant).
     """
-    buf = np.zeros((6, x.shape[0] + 3))
+    buf = np.zeros((7, 16))
     work = np.zeros(12)
     f1 = np.zeros(2)
     f2 = np.zeros(2)
@@ -96,6 +97,38 @@ def simulate_hsmc_analytic(model: ModelArrays, f2_printed: bool, ca: HsmcArrays,
         out_dist[k, 1] = dy
         if k == n_steps:
             break
+        last = current.shape[0] - 1
         for j in range(n_sub):
-            rk4_step(model, x, t + j * h, h, tau, dist, dist_body, buf)
+            row = min(k * n_sub + j, last)
+            rk4_step_in_current(model, x, t + j * h, h, tau, dist, dist_body, current[row], buf)
     return n_steps + 1, OK
+
+
+# --- bookkeeping of the stepwise loop (runner.run_stepwise), compiled to keep it off Python --
+
+
+@njit(cache=True)
+def begin_step(t: float, x: np.ndarray, limits: np.ndarray, ref: np.ndarray, eta_d: np.ndarray,
+               eta_d_dot: np.ndarray) -> int:
+    """Check the measured state and evaluate the reference; returns a divergence code."""
+    code = check_state(x, limits)
+    if code == OK:
+        reference_at(ref, t, eta_d, eta_d_dot)
+    return code
+
+
+@njit(cache=True)
+def record_step(k: int, x: np.ndarray, tau: np.ndarray, diag: np.ndarray, eta_d: np.ndarray,
+                eta_d_dot: np.ndarray, limits: np.ndarray, out_x: np.ndarray, out_tau: np.ndarray,
+                out_diag: np.ndarray, out_ref: np.ndarray) -> int:
+    """Check the controller's output and store sample k; returns a divergence code."""
+    if not (np.isfinite(tau[0]) and np.isfinite(tau[1])):
+        return NON_FINITE_TAU
+    if not np.isnan(diag[6]) and not diag[6] <= limits[2]:
+        return WEIGHT_BOUND
+    out_x[k, :] = x
+    out_tau[k, :] = tau
+    out_diag[k, :] = diag
+    out_ref[k, 0:4] = eta_d
+    out_ref[k, 4:8] = eta_d_dot
+    return OK

@@ -19,7 +19,7 @@ from auv_mujoco import params as P
 from auv_mujoco.errors import ConfigError
 
 PROG = "auv-testbed"
-CONTROLLER_NAMES = ("adaptive-hsmc", "ideal-hsmc")
+CONTROLLER_NAMES = ("adaptive-hsmc", "ideal-hsmc", "pid", "smc")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -57,7 +57,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="paper-s1, paper-s2, paper-s3, or a scenario TOML file (docs/scenarios.md)")
     _add_param_options(run, gains_required=True)
     run.add_argument("--controller", required=True, choices=CONTROLLER_NAMES,
-                     help="adaptive-hsmc (NN estimate of f2) or ideal-hsmc (the model's f2)")
+                     help="adaptive-hsmc (NN estimate of f2), ideal-hsmc (the model's f2), or the "
+                     "baselines pid (body-frame PID) and smc (conventional sliding mode)")
     run.add_argument("--plant", default="analytic", help="plant to simulate (default: analytic)")
     run.add_argument("--out", required=True, type=Path, metavar="DIR", help="output directory")
 
@@ -80,7 +81,37 @@ def build_parser() -> argparse.ArgumentParser:
                      help="worker processes (default: the number of cores)")
     rep.add_argument("--plants", nargs="+", default=["analytic"], metavar="PLANT",
                      help="plants to run (default: analytic)")
+    sweep = sub.add_parser("sweep", help="run a robustness campaign (Monte-Carlo draws, gain grids)",
+                           description="Run or resume the campaign described by CAMPAIGN.toml "
+                           "(docs/campaigns.md). Finished runs are kept when interrupted; rerun the "
+                           "same command to resume.")
+    sweep.add_argument("campaign", type=Path, metavar="CAMPAIGN.toml", help="campaign file")
+    sweep.add_argument("--out", type=Path, default=None, metavar="DIR",
+                       help="output directory (default: runs/campaigns/<name>)")
+    sweep.add_argument("--workers", type=int, default=None, metavar="N",
+                       help="local worker processes (default: the number of cores)")
+    sweep.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                       help="run on Dask: a scheduler address (tcp://host:8786), or 'local' to start "
+                       "a LocalCluster with --workers workers")
     return parser
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from auv_mujoco.campaign import CampaignInterrupted, run_campaign
+    from auv_mujoco.campaign_spec import load_campaign
+
+    spec = load_campaign(args.campaign)
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers must be at least 1, got {args.workers}")
+    out = args.out or Path("runs") / "campaigns" / spec.name
+    try:
+        summary = run_campaign(spec, out, workers=args.workers, scheduler=args.scheduler)
+    except CampaignInterrupted as exc:
+        sys.stderr.write(f"{PROG}: {exc} (log: {out}/runs.jsonl)\n")
+        return 130
+    print((out / "summary.md").read_text())
+    print(f"{summary['finished_runs']} of {summary['total_runs']} runs; summary: {out}/summary.md")
+    return 0
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -149,7 +180,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS = {"run": _cmd_run, "audit": _cmd_audit, "reproduce": _cmd_reproduce}
+COMMANDS = {"run": _cmd_run, "audit": _cmd_audit, "reproduce": _cmd_reproduce, "sweep": _cmd_sweep}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -50,6 +50,8 @@ def resolved_config(spec: RunSpec) -> dict[str, Any]:
         "gains": P.to_dict(spec.gains),
         "observer": P.to_dict(spec.observer),
         "controller": spec.controller,
+        "pid_gains": P.to_dict(spec.pid_gains) if spec.controller == "pid" else None,
+        "smc_gains": P.to_dict(spec.smc_gains) if spec.controller == "smc" else None,
         "plant": spec.plant,
         "plant_options": {k: repr(v) for k, v in spec.plant_options.items()},
         "seed": spec.scenario.seed,

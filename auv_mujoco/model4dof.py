@@ -221,49 +221,73 @@ STATE_SIZE = 9
 
 @njit(cache=True)
 def state_derivative(arrays: ModelArrays, x: np.ndarray, t: float, tau: np.ndarray, dist: np.ndarray,
-                     dist_body: bool, work: np.ndarray, out: np.ndarray) -> None:
-    """Time derivative of the analytic plant's state (eqs. 2-6). ``work`` is (12,)."""
+                     dist_body: bool, current: np.ndarray, work: np.ndarray, out: np.ndarray) -> None:
+    """Time derivative of the analytic plant's state (eqs. 2-6). ``work`` is (16,).
+
+    ``current`` is the world-frame horizontal water velocity ``[V_x, V_y]`` (m/s), irrotational
+    and held over the step. With ``nu_r = nu - nu_c`` (``nu_c = J^T V``) the model is
+    ``M nu_r_dot + C(nu_r) nu_r + D(nu_r) nu_r = F`` (Fossen 2011, Property 8.1: C_RB of eq. 5
+    depends on r only), i.e. ``nu_dot = M^-1 (F - C(nu_r) nu_r - D(nu_r) nu_r) + nu_c_dot`` with
+    ``nu_c_dot = [r v_c, -r u_c, 0, 0]``, the rotation of the held current into the body frame.
+    With zero current this is eq. (2) exactly.
+    """
     psi = x[3]
-    u, v, w = x[4], x[5], x[6]
+    u, v, w, r = x[4], x[5], x[6], x[7]
     c, s = np.cos(psi), np.sin(psi)
     out[0] = c * u - s * v
     out[1] = s * u + c * v
     out[2] = w
-    out[3] = x[7]
+    out[3] = r
+    uc = c * current[0] + s * current[1]
+    vc = -s * current[0] + c * current[1]
+    nu_r = work[12:16]
+    nu_r[0] = u - uc
+    nu_r[1] = v - vc
+    nu_r[2] = w
+    nu_r[3] = r
     dx, dy = disturbance_force(dist, dist_body, t, psi)
-    full_acceleration(arrays, x[4:8], tau[0] + dx, tau[1] + dy, work, out[4:8])
+    full_acceleration(arrays, nu_r, tau[0] + dx, tau[1] + dy, work[0:12], out[4:8])
+    out[4] += r * vc
+    out[5] -= r * uc
     cf = arrays.coef
-    out[8] = cf[I_Z0] * abs(u) * u + cf[I_ZWW] * abs(w) * w
+    out[8] = cf[I_Z0] * abs(nu_r[0]) * nu_r[0] + cf[I_ZWW] * abs(w) * w
+
+
+@njit(cache=True)
+def rk4_step_in_current(arrays: ModelArrays, x: np.ndarray, t: float, h: float, tau: np.ndarray,
+                        dist: np.ndarray, dist_body: bool, current: np.ndarray, buf: np.ndarray) -> None:
+    """Advance ``x`` in place by one classical RK4 step of ``h`` s with tau and the current held.
+
+    ``buf`` comes from :func:`rk4_buffer`: rows 0-3 stage derivatives, row 4 the stage state,
+    rows 5-6 the derivative's work space.
+    """
+    n = STATE_SIZE
+    k1, k2, k3, k4, xs = buf[0, :n], buf[1, :n], buf[2, :n], buf[3, :n], buf[4, :n]
+    work = buf[5, :]
+    state_derivative(arrays, x, t, tau, dist, dist_body, current, work, k1)
+    for i in range(n):
+        xs[i] = x[i] + 0.5 * h * k1[i]
+    state_derivative(arrays, xs, t + 0.5 * h, tau, dist, dist_body, current, work, k2)
+    for i in range(n):
+        xs[i] = x[i] + 0.5 * h * k2[i]
+    state_derivative(arrays, xs, t + 0.5 * h, tau, dist, dist_body, current, work, k3)
+    for i in range(n):
+        xs[i] = x[i] + h * k3[i]
+    state_derivative(arrays, xs, t + h, tau, dist, dist_body, current, work, k4)
+    for i in range(n):
+        x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
 @njit(cache=True)
 def rk4_step(arrays: ModelArrays, x: np.ndarray, t: float, h: float, tau: np.ndarray, dist: np.ndarray,
              dist_body: bool, buf: np.ndarray) -> None:
-    """Advance ``x`` in place by one classical RK4 step of length ``h`` with tau held.
-
-    ``buf`` is a (6, STATE_SIZE + 3) scratch array: rows 0-3 stage derivatives, row 4 the
-    stage state, row 5 the derivative's work space.
-    """
-    n = STATE_SIZE
-    k1, k2, k3, k4, xs = buf[0, :n], buf[1, :n], buf[2, :n], buf[3, :n], buf[4, :n]
-    work = buf[5, :12]
-    state_derivative(arrays, x, t, tau, dist, dist_body, work, k1)
-    for i in range(n):
-        xs[i] = x[i] + 0.5 * h * k1[i]
-    state_derivative(arrays, xs, t + 0.5 * h, tau, dist, dist_body, work, k2)
-    for i in range(n):
-        xs[i] = x[i] + 0.5 * h * k2[i]
-    state_derivative(arrays, xs, t + 0.5 * h, tau, dist, dist_body, work, k3)
-    for i in range(n):
-        xs[i] = x[i] + h * k3[i]
-    state_derivative(arrays, xs, t + h, tau, dist, dist_body, work, k4)
-    for i in range(n):
-        x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    """:func:`rk4_step_in_current` in still water (the paper's model, eq. 2)."""
+    rk4_step_in_current(arrays, x, t, h, tau, dist, dist_body, buf[6, 0:2], buf)
 
 
 def rk4_buffer() -> np.ndarray:
-    """Scratch space for :func:`rk4_step`."""
-    return np.zeros((6, STATE_SIZE + 3))
+    """Scratch space for :func:`rk4_step` (row 6 holds the zero current of still water)."""
+    return np.zeros((7, 16))
 
 
 class PaperNominalModel:

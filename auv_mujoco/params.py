@@ -145,6 +145,36 @@ class ObserverParams:
         _require_choice(self, "activation_derivative")
 
 
+@dataclass(frozen=True, kw_only=True)
+class PidGains:
+    """Gains of the body-frame PID baseline (:class:`controllers.baselines.BodyFramePID`)."""
+
+    kp: tuple[float, float] = _p("N/m", "baseline; pole placement, see BASELINE_PID")
+    ki: tuple[float, float] = _p("N/(m s)", "baseline")
+    kd: tuple[float, float] = _p("N s/m", "baseline")
+    integral_limit: float = _p("m s", "anti-windup clamp of the integral")
+
+    def __post_init__(self) -> None:
+        _require_finite(self)
+        if min(*self.kp, *self.ki, *self.kd) < 0.0 or self.integral_limit <= 0.0:
+            raise ValueError("PID gains must be non-negative and integral_limit positive")
+
+
+@dataclass(frozen=True, kw_only=True)
+class SmcGains:
+    """Gains of the conventional SMC baseline (:class:`controllers.baselines.ConventionalSMC`)."""
+
+    lam: tuple[float, float] = _p("1/s", "sliding-surface slope, Slotine & Li eq. 7.3")
+    k: tuple[float, float] = _p("1/s", "proportional reaching gain")
+    eta: tuple[float, float] = _p("m/s^2", "switching gain")
+    boundary_layer: float = _p("m/s", "0 = sgn; > 0 = sat(s / phi)")
+
+    def __post_init__(self) -> None:
+        _require_finite(self)
+        if min(*self.lam, *self.k, *self.eta) <= 0.0 or self.boundary_layer < 0.0:
+            raise ValueError("SMC gains must be positive and boundary_layer non-negative")
+
+
 def _require_finite(obj: Any) -> None:
     for f in fields(obj):
         if "choices" in f.metadata:
@@ -232,6 +262,16 @@ PAPER_PRINTED_OBSERVER = ObserverParams(
 )
 #: Only A_c differs: A_c = -[[4, 2], [1, 3]], eigenvalues -5, -2 (E-AC).
 PAPER_CORRECTED_OBSERVER = replace(PAPER_PRINTED_OBSERVER, a_c=((-4.0, -2.0), (-1.0, -3.0)))
+
+#: Pole placement on the nominal surge/sway dynamics (m + X_udot) s^2 + (X_u + kd) s + kp with a
+#: double pole at 0.5 rad/s: kp = m omega^2 ~ 5 N/m, kd = 2 m omega - X_u (surge 12, sway 19 N s/m),
+#: ki = kp omega / 10 (a slow integral), integral clamp 400 m s (100 N of integral authority).
+#: Not tuned on any scenario.
+BASELINE_PID = PidGains(kp=(5.0, 5.0), ki=(0.25, 0.25), kd=(12.0, 19.0), integral_limit=400.0)
+#: Sliding slope 0.5 1/s (the same bandwidth as the PID), reaching gain 1 1/s, switching gain
+#: 1.5 m/s^2 (above the paper's disturbance bound over the nominal mass, 20 N / 18.5 kg = 1.08 m/s^2)
+#: and a 0.05 m/s boundary layer. Not tuned on any scenario.
+BASELINE_SMC = SmcGains(lam=(0.5, 0.5), k=(1.0, 1.0), eta=(1.5, 1.5), boundary_layer=0.05)
 
 VEHICLE_PRESETS: dict[str, VehicleParams] = {
     "paper-printed": PAPER_PRINTED_VEHICLE,

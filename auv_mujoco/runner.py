@@ -21,12 +21,21 @@ import numpy as np
 from auv_mujoco import analytic_loop as fast
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.model4dof import STATE_SIZE, PaperNominalModel, heave_invariant
-from auv_mujoco.params import HsmcGains, ObserverParams, VehicleParams
+from auv_mujoco.params import (
+    BASELINE_PID,
+    BASELINE_SMC,
+    HsmcGains,
+    ObserverParams,
+    PidGains,
+    SmcGains,
+    VehicleParams,
+)
 from auv_mujoco.plants import make_plant
 from auv_mujoco.plants.base import Plant
 from auv_mujoco.scenarios import Scenario
 from auv_mujoco.signals import reference_at
 from auv_mujoco.trajectory import Trajectory
+from controllers.baselines import BodyFramePID, ConventionalSMC
 from controllers.hsmc import DIAG_SIZE, IdealHSMC
 from controllers.nn_observer import AdaptiveHSMC, initial_state, observer_arrays
 from controllers.protocols import Controller
@@ -45,6 +54,8 @@ class RunSpec:
     #: The controller's nominal model; None means the plant's own parameters (exact model).
     nominal_vehicle: VehicleParams | None = None
     plant_options: dict[str, Any] = field(default_factory=dict)
+    pid_gains: PidGains = BASELINE_PID
+    smc_gains: SmcGains = BASELINE_SMC
     sources: dict[str, str] = field(default_factory=dict)
 
     @property
@@ -62,10 +73,20 @@ def _make_ideal(spec: RunSpec, nominal: PaperNominalModel) -> Controller:
     return IdealHSMC(spec.gains, nominal)
 
 
+def _make_pid(spec: RunSpec, nominal: PaperNominalModel) -> Controller:
+    return BodyFramePID(spec.pid_gains, spec.scenario.control_dt_s)
+
+
+def _make_smc(spec: RunSpec, nominal: PaperNominalModel) -> Controller:
+    return ConventionalSMC(spec.smc_gains, nominal)
+
+
 #: controller name -> factory(spec, nominal model) -> Controller
 CONTROLLERS: dict[str, Callable[[RunSpec, PaperNominalModel], Controller]] = {
     "adaptive-hsmc": _make_adaptive,
     "ideal-hsmc": _make_ideal,
+    "pid": _make_pid,
+    "smc": _make_smc,
 }
 HSMC_FAMILY = ("adaptive-hsmc", "ideal-hsmc")
 
@@ -144,7 +165,7 @@ def _run_fast(spec: RunSpec) -> Trajectory:
     limits = np.array([sc.limits.position_m, sc.limits.velocity, sc.limits.weight_norm])
     n, cause = fast.simulate_hsmc_analytic(
         plant.arrays, nominal.f2_printed, hsmc, oa, ost, use_observer,  # type: ignore[attr-defined]
-        sc.reference_table(), plant.dist, plant.dist_body,  # type: ignore[attr-defined]
+        sc.reference_table(), plant.dist, plant.dist_body, plant.current,  # type: ignore[attr-defined]
         plant.x, sc.control_dt_s, sc.n_substeps, n_steps, limits,  # type: ignore[attr-defined]
         rec.x, rec.tau, rec.diag, rec.ref, rec.dist,
     )
@@ -168,35 +189,39 @@ def run_stepwise(scenario: Scenario, plant: Plant, controller: Controller,
     extra = {name: np.zeros(n_steps + 1) for name in extra_names}
     dt_c, n_sub = sc.control_dt_s, sc.n_substeps
     h = dt_c / n_sub
+    # bound methods, looked up once: this loop runs n_steps times
+    eta_of, nu_of, work_of, advance = plant.eta, plant.nu, plant.heave_work, plant.advance
+    step, diagnostics = controller.step, controller.diagnostics
+    begin, record = fast.begin_step, fast.record_step
     n, cause = n_steps + 1, fast.OK
     for k in range(n_steps + 1):
         t = k * dt_c
-        xbuf[0:4] = plant.eta()
-        xbuf[4:8] = plant.nu()
-        xbuf[8] = plant.heave_work()
-        code = fast.check_state(xbuf, limits)
+        xbuf[0:4] = eta_of()
+        xbuf[4:8] = nu_of()
+        xbuf[8] = work_of()
+        code = begin(t, xbuf, limits, ref, eta_d, eta_d_dot)
+        if code == fast.OK:
+            tau = step(t, xbuf[0:4], xbuf[4:8], eta_d, eta_d_dot)
+            code = record(k, xbuf, tau, diagnostics(), eta_d, eta_d_dot, limits, rec.x, rec.tau,
+                          rec.diag, rec.ref)
         if code != fast.OK:
             n, cause = k, code
             break
-        reference_at(ref, t, eta_d, eta_d_dot)
-        tau = controller.step(t, xbuf[0:4], xbuf[4:8], eta_d, eta_d_dot)
-        diag = controller.diagnostics()
-        if not np.all(np.isfinite(tau)):
-            n, cause = k, fast.NON_FINITE_TAU
-            break
-        if not np.isnan(diag[6]) and not diag[6] <= limits[2]:
-            n, cause = k, fast.WEIGHT_BOUND
-            break
-        rec.x[k] = xbuf
-        rec.tau[k] = tau
-        rec.diag[k] = diag
-        rec.ref[k, 0:4] = eta_d
-        rec.ref[k, 4:8] = eta_d_dot
-        rec.dist[k] = plant.disturbance(t)
         if extra_names:
             for name, value in plant.extra_channels().items():
                 extra[name][k] = value
         if k == n_steps:
             break
-        plant.advance(t, tau, n_sub, h)
+        advance(t, tau, n_sub, h)
+    rec.dist[:n] = disturbance_samples(sc, np.arange(n) * dt_c, rec.x[:n, 3])
     return rec.trajectory(sc, vehicle, n, cause, extra)
+
+
+def disturbance_samples(scenario: Scenario, t: np.ndarray, psi: np.ndarray) -> np.ndarray:
+    """Body-frame disturbance (N) at times ``t`` and headings ``psi``, vectorised (E-DIST)."""
+    d = scenario.disturbance_table()
+    world = d[:, 0] * np.sin(np.outer(t, d[:, 1]) + d[:, 2])
+    if scenario.disturbance.frame == "body":
+        return world
+    c, s = np.cos(psi), np.sin(psi)
+    return np.column_stack([c * world[:, 0] + s * world[:, 1], -s * world[:, 0] + c * world[:, 1]])

@@ -62,6 +62,26 @@ class Disturbance:
 
 
 @dataclass(frozen=True, kw_only=True)
+class Current:
+    """Horizontal ocean current in the world frame: constant part plus first-order Gauss-Markov.
+
+    ``V(t) = velocity_m_s + b(t)``, ``db = -b / T dt + sqrt(2 / T) sigma dW`` per axis, with the
+    stationary standard deviation ``gm_sigma_m_s`` and correlation time ``T =
+    gm_time_constant_s`` (autocorrelation ``sigma^2 exp(-|tau| / T)``). It acts through the
+    relative velocity in the damping and added-mass terms (see ``model4dof.state_derivative``).
+    """
+
+    velocity_m_s: tuple[float, float] = (0.0, 0.0)
+    gm_sigma_m_s: tuple[float, float] = (0.0, 0.0)
+    gm_time_constant_s: float = 100.0
+
+    @property
+    def enabled(self) -> bool:
+        """True when any part of the current is non-zero."""
+        return any(v != 0.0 for v in (*self.velocity_m_s, *self.gm_sigma_m_s))
+
+
+@dataclass(frozen=True, kw_only=True)
 class DivergenceLimits:
     """A run stops as ``diverged`` when a state leaves these bounds (or becomes non-finite)."""
 
@@ -86,6 +106,7 @@ class Scenario:
         Reference(), Reference(), Reference(), Reference()
     )
     disturbance: Disturbance = field(default_factory=Disturbance)
+    current: Current = field(default_factory=Current)
     limits: DivergenceLimits = field(default_factory=DivergenceLimits)
 
     def __post_init__(self) -> None:
@@ -116,6 +137,32 @@ class Scenario:
         if not d.enabled:
             return np.zeros((2, 3))
         return np.array([[a.amplitude_n, a.omega_rad_s, a.phase_rad] for a in (d.x, d.y)])
+
+    def current_samples(self) -> np.ndarray:
+        """World-frame current ``[V_x, V_y]`` (m/s) held over each physics step, (n_physics, 2).
+
+        The Gauss-Markov part is sampled exactly on the physics step ``h``:
+        ``b_(k+1) = phi b_k + sigma sqrt(1 - phi^2) xi_k``, ``phi = exp(-h / T)``, ``b_0 ~ N(0, sigma^2)``
+        (stationary from the start), from a generator seeded by ``(seed, 1)``, a stream
+        independent of the NN's initial weights. Still water gives one row of zeros.
+        """
+        c = self.current
+        if not c.enabled:
+            return np.zeros((1, 2))
+        n = self.n_control_steps * self.n_substeps
+        base = np.broadcast_to(np.array(c.velocity_m_s, dtype=float), (n, 2))
+        sigma = np.array(c.gm_sigma_m_s, dtype=float)
+        if not np.any(sigma):
+            return base.copy()
+        rng = np.random.default_rng([self.seed, 1])
+        phi = math.exp(-self.physics_dt_s / c.gm_time_constant_s)
+        xi = rng.standard_normal((n, 2))
+        b = np.empty((n, 2))
+        b[0] = sigma * xi[0]
+        gain = sigma * math.sqrt(1.0 - phi * phi)
+        for k in range(1, n):  # a first-order recursion; n is at most a few 1e5
+            b[k] = phi * b[k - 1] + gain * xi[k]
+        return base + b
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data for ``config.json``."""
@@ -153,6 +200,15 @@ def _check_scenario(s: Scenario) -> None:
         for key, value in asdict(comp).items():
             if not _finite(value):
                 raise ValueError(f"disturbance.{axis}.{key} must be a finite number, got {value!r}")
+    c = s.current
+    for key in ("velocity_m_s", "gm_sigma_m_s"):
+        vec = getattr(c, key)
+        if len(vec) != 2 or not all(_finite(x) for x in vec):
+            raise ValueError(f"current.{key} must be 2 finite numbers, got {vec!r}")
+    if any(x < 0.0 for x in c.gm_sigma_m_s):
+        raise ValueError(f"current.gm_sigma_m_s must be non-negative, got {c.gm_sigma_m_s!r}")
+    if not _finite(c.gm_time_constant_s) or c.gm_time_constant_s <= 0.0:
+        raise ValueError(f"current.gm_time_constant_s must be positive, got {c.gm_time_constant_s!r}")
     for key, value in asdict(s.limits).items():
         if not _finite(value) or value <= 0.0:
             raise ValueError(f"limits.{key} must be a positive finite number, got {value!r}")
@@ -225,7 +281,7 @@ def resolve_scenario(name_or_path: str) -> tuple[Scenario, str]:
 
 
 _TOP_KEYS = {"base", "name", "duration_s", "control_dt_s", "physics_dt_s", "sample_dt_s", "seed",
-             "initial", "reference", "disturbance", "limits"}
+             "initial", "reference", "disturbance", "current", "limits"}
 
 
 def scenario_from_mapping(table: dict[str, Any], where: str, default_name: str = "custom") -> Scenario:
@@ -261,6 +317,16 @@ def scenario_from_mapping(table: dict[str, Any], where: str, default_name: str =
             changes["reference"] = tuple(refs)
         if "disturbance" in table:
             changes["disturbance"] = _disturbance(table["disturbance"], base.disturbance, where)
+        if "current" in table:
+            current = dict(_table(table["current"], "current", where))
+            _no_unknown(current, {"velocity_m_s", "gm_sigma_m_s", "gm_time_constant_s"}, "current", where)
+            for key in ("velocity_m_s", "gm_sigma_m_s"):
+                if key in current:
+                    value = current[key]
+                    if not isinstance(value, list) or len(value) != 2 or not all(_finite(x) for x in value):
+                        raise ConfigError(f"{where}: current.{key} must be a list of 2 finite numbers")
+                    current[key] = (float(value[0]), float(value[1]))
+            changes["current"] = replace(base.current, **current)
         if "limits" in table:
             limits = _table(table["limits"], "limits", where)
             _no_unknown(limits, set(asdict(DivergenceLimits())), "limits", where)

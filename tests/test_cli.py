@@ -81,7 +81,7 @@ def _bad_file(tmp_path: Path, name: str, text: str) -> str:
     [
         ("unknown-scenario", "unknown scenario 'paper-s9'"),
         ("unknown-params", "unknown vehicle parameter set 'paper-fixed'"),
-        ("unknown-controller", "invalid choice: 'pid'"),
+        ("unknown-controller", "invalid choice: 'lqr'"),
         ("unknown-plant", "unknown plant 'submarine'"),
         ("malformed-toml", "malformed TOML"),
         ("nan-mass", "mass_kg must be finite"),
@@ -100,7 +100,7 @@ def test_bad_input_one_line_exit_2_no_outputs(tmp_path: Path, case: str, needle:
     elif case == "unknown-params":
         args["--params"] = "paper-fixed"
     elif case == "unknown-controller":
-        args["--controller"] = "pid"
+        args["--controller"] = "lqr"
     elif case == "malformed-toml":
         args["--scenario"] = _bad_file(tmp_path, "s.toml", "duration_s = [\n")
     elif case == "nan-mass":

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from auv_mujoco.model4dof import STATE_SIZE, model_arrays, rk4_buffer, rk4_step
+from auv_mujoco.model4dof import STATE_SIZE, model_arrays, rk4_buffer, rk4_step_in_current
 from auv_mujoco.params import VehicleParams
 from auv_mujoco.scenarios import Scenario
 from auv_mujoco.signals import disturbance_force
@@ -20,6 +20,7 @@ class AnalyticPlant:
         self.arrays = model_arrays(vehicle)
         self.dist = scenario.disturbance_table()
         self.dist_body = scenario.disturbance.frame == "body"
+        self.current = scenario.current_samples()
         self.x = np.zeros(STATE_SIZE)
         self._buf = rk4_buffer()
 
@@ -30,9 +31,12 @@ class AnalyticPlant:
         self.x[4:8] = nu0
 
     def advance(self, t: float, tau: np.ndarray, n_steps: int, dt: float) -> None:
-        """RK4 steps with tau held; the disturbance is evaluated at the stage times."""
+        """RK4 steps with tau and the current held; the disturbance is evaluated at the stage times."""
+        first, last = round(t / dt), self.current.shape[0] - 1
         for j in range(n_steps):
-            rk4_step(self.arrays, self.x, t + j * dt, dt, tau, self.dist, self.dist_body, self._buf)
+            cur = self.current[min(first + j, last)]
+            rk4_step_in_current(self.arrays, self.x, t + j * dt, dt, tau, self.dist, self.dist_body, cur,
+                                self._buf)
 
     def eta(self) -> np.ndarray:
         """[x, y, z, psi]."""
