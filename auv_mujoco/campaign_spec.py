@@ -44,7 +44,7 @@ class Uncertain:
     standard deviation (absolute or relative to the nominal).
     """
 
-    target: str  # e.g. "vehicle.X_u", "disturbance.amplitude", "current.vx", "initial.x"
+    target: str  # e.g. "vehicle.X_u", "vehicle.Z_udot,X_wdot" (tied), "current.vx", "initial.x"
     spread: float
     relative: bool
     distribution: str
@@ -123,7 +123,10 @@ class CampaignSpec:
         values: dict[str, float] = {}
         for u in self.uncertain:
             xi = rng.uniform(-1.0, 1.0) if u.distribution == "uniform" else rng.standard_normal()
-            values[u.target] = u.apply(self.nominal(u.target), float(xi))
+            group, names = u.target.split(".", 1)
+            for name in names.split(","):  # a tied group shares one draw (e.g. symmetric added mass)
+                target = f"{group}.{name}"
+                values[target] = u.apply(self.nominal(target), float(xi))
         run_seed = int(ss.generate_state(1)[0])
         return values, run_seed
 
@@ -272,8 +275,10 @@ def _uncertain(raw: dict[str, Any], vehicle: P.VehicleParams, where: str) -> tup
     out: list[Uncertain] = []
     vehicle_fields = {f.name for f in fields(vehicle)}
     for name, spec in raw.get("parameters", {}).items():
-        if name not in vehicle_fields:
-            raise ConfigError(f"{where}: parameters.{name} is not a vehicle parameter")
+        for member in name.split(","):
+            if member.strip() not in vehicle_fields:
+                raise ConfigError(f"{where}: parameters.{member} is not a vehicle parameter")
+        name = ",".join(m.strip() for m in name.split(","))
         u = _spread(spec, f"parameters.{name}", where)
         out.append(replace(u, target=f"vehicle.{name}"))
     groups = (("disturbance", ("amplitude", "omega")), ("current", ("vx", "vy")),
