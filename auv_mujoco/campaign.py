@@ -25,7 +25,7 @@ import io
 import json
 import math
 import os
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Generator, Iterable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
@@ -102,15 +102,15 @@ def _prepare(spec: CampaignSpec, out: Path) -> list[dict[str, Any]]:
     return read_log(out / LOG)
 
 
-Executor = Callable[[CampaignSpec, list[Task], int], Iterator[dict[str, Any]]]
+Executor = Callable[[CampaignSpec, list[Task], int], Generator[dict[str, Any], None, None]]
 
 
-def _serial(spec: CampaignSpec, tasks: list[Task], workers: int) -> Iterator[dict[str, Any]]:
+def _serial(spec: CampaignSpec, tasks: list[Task], workers: int) -> Generator[dict[str, Any], None, None]:
     for task in tasks:
         yield run_task(spec, task)
 
 
-def _pool(spec: CampaignSpec, tasks: list[Task], workers: int) -> Iterator[dict[str, Any]]:
+def _pool(spec: CampaignSpec, tasks: list[Task], workers: int) -> Generator[dict[str, Any], None, None]:
     pool = ProcessPoolExecutor(max_workers=workers)
     try:
         pending = {pool.submit(run_task, spec, t) for t in tasks}
@@ -122,8 +122,11 @@ def _pool(spec: CampaignSpec, tasks: list[Task], workers: int) -> Iterator[dict[
         pool.shutdown(wait=False, cancel_futures=True)
 
 
+Records = Generator[dict[str, Any], None, None]
+
+
 def _dask(address: str) -> Executor:
-    def execute_on_dask(spec: CampaignSpec, tasks: list[Task], workers: int) -> Iterator[dict[str, Any]]:
+    def execute_on_dask(spec: CampaignSpec, tasks: list[Task], workers: int) -> Records:
         try:
             from dask.distributed import Client, LocalCluster, as_completed
         except ImportError:

@@ -167,7 +167,7 @@ class CampaignSpec:
             elif group == "initial":
                 eta0[DOF_NAMES.index(name)] = value
             elif group == "grid":
-                gains = replace(gains, **{name.split(".", 1)[1]: value})
+                gains = replace(gains, **{name.split(".", 1)[1]: value})  # type: ignore[arg-type]
         dist = sc.disturbance
         dist = replace(dist, x=_scale_axis(dist.x, amp_scale, freq_scale),
                        y=_scale_axis(dist.y, amp_scale, freq_scale))
@@ -327,7 +327,7 @@ def _grid(table: Any, gains: P.HsmcGains, where: str) -> tuple[tuple[str, tuple[
             raise ConfigError(f"{where}: grid.{name} must be a non-empty list of numbers")
         try:
             for v in values:
-                replace(gains, **{name.split(".", 1)[1]: float(v)})
+                replace(gains, **{name.split(".", 1)[1]: float(v)})  # type: ignore[arg-type]
         except ValueError as exc:
             raise ConfigError(f"{where}: grid.{name}: {exc}") from None
         out.append((name, tuple(float(v) for v in values)))

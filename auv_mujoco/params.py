@@ -352,7 +352,7 @@ def from_mapping(kind: type[T], table: dict[str, Any], where: str) -> T:
         raise ConfigError(f"{where}: {exc}") from None
 
 
-def to_dict(params: VehicleParams | HsmcGains | ObserverParams) -> dict[str, Any]:
+def to_dict(params: Any) -> dict[str, Any]:
     """Plain-data form (for ``config.json``); tuples become lists."""
     return asdict(params)
 
@@ -369,9 +369,9 @@ def _tuplify(value: Any) -> Any:
 
 
 def _presets_for(kind: type[Any]) -> dict[str, Any]:
-    return {VehicleParams: VEHICLE_PRESETS, HsmcGains: GAIN_PRESETS, ObserverParams: OBSERVER_PRESETS}[
-        kind
-    ]
+    presets: dict[type[Any], dict[str, Any]] = {
+        VehicleParams: VEHICLE_PRESETS, HsmcGains: GAIN_PRESETS, ObserverParams: OBSERVER_PRESETS}
+    return presets[kind]
 
 
 def _label(kind: type[Any]) -> str:

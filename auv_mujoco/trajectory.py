@@ -79,7 +79,7 @@ class Trajectory:
         payload["status"] = np.array(self.status)
         payload["cause"] = np.array(self.cause)
         with atomic_path(path) as tmp, tmp.open("wb") as fh:
-            np.savez_compressed(fh, **payload)
+            np.savez_compressed(fh, **payload)  # type: ignore[arg-type]
 
     @classmethod
     def load_npz(cls, path: Path) -> Trajectory:

@@ -30,19 +30,27 @@ from controllers.protocols import NominalModel
 class PidGainsLike(Protocol):
     """Gains of :class:`BodyFramePID` (per axis: surge, sway)."""
 
-    kp: tuple[float, float]
-    ki: tuple[float, float]
-    kd: tuple[float, float]
-    integral_limit: float
+    @property
+    def kp(self) -> tuple[float, float]: ...  # noqa: D102
+    @property
+    def ki(self) -> tuple[float, float]: ...  # noqa: D102
+    @property
+    def kd(self) -> tuple[float, float]: ...  # noqa: D102
+    @property
+    def integral_limit(self) -> float: ...  # noqa: D102
 
 
 class SmcGainsLike(Protocol):
     """Gains of :class:`ConventionalSMC` (per axis: x, y)."""
 
-    lam: tuple[float, float]
-    k: tuple[float, float]
-    eta: tuple[float, float]
-    boundary_layer: float
+    @property
+    def lam(self) -> tuple[float, float]: ...  # noqa: D102
+    @property
+    def k(self) -> tuple[float, float]: ...  # noqa: D102
+    @property
+    def eta(self) -> tuple[float, float]: ...  # noqa: D102
+    @property
+    def boundary_layer(self) -> float: ...  # noqa: D102
 
 
 @njit(cache=True)

@@ -34,12 +34,18 @@ DIAG_SIZE = 7
 class GainsLike(Protocol):
     """Anything with the six HSMC gains (e.g. :class:`auv_mujoco.params.HsmcGains`)."""
 
-    k1: float
-    k2: float
-    lam: float
-    beta: float
-    k: float
-    sigma: float
+    @property
+    def k1(self) -> float: ...  # noqa: D102
+    @property
+    def k2(self) -> float: ...  # noqa: D102
+    @property
+    def lam(self) -> float: ...  # noqa: D102
+    @property
+    def beta(self) -> float: ...  # noqa: D102
+    @property
+    def k(self) -> float: ...  # noqa: D102
+    @property
+    def sigma(self) -> float: ...  # noqa: D102
 
 
 class HsmcArrays(NamedTuple):

@@ -32,18 +32,30 @@ O_F1, O_F2, O_PSI1, O_PSI2, O_WIDTH, O_EXACT = 0, 1, 2, 3, 4, 5
 class ObserverLike(Protocol):
     """Anything with the observer's fields (e.g. :class:`auv_mujoco.params.ObserverParams`)."""
 
-    a_c: tuple[tuple[float, float], tuple[float, float]]
-    injection_gain: tuple[tuple[float, float], tuple[float, float]]
-    F1: float
-    F2: float
-    psi1: float
-    psi2: float
-    n_neurons: int
-    centre_span: float
-    width: float
-    init_std_w: float
-    init_std_h: float
-    activation_derivative: str
+    @property
+    def a_c(self) -> tuple[tuple[float, float], tuple[float, float]]: ...  # noqa: D102
+    @property
+    def injection_gain(self) -> tuple[tuple[float, float], tuple[float, float]]: ...  # noqa: D102
+    @property
+    def F1(self) -> float: ...  # noqa: D102
+    @property
+    def F2(self) -> float: ...  # noqa: D102
+    @property
+    def psi1(self) -> float: ...  # noqa: D102
+    @property
+    def psi2(self) -> float: ...  # noqa: D102
+    @property
+    def n_neurons(self) -> int: ...  # noqa: D102
+    @property
+    def centre_span(self) -> float: ...  # noqa: D102
+    @property
+    def width(self) -> float: ...  # noqa: D102
+    @property
+    def init_std_w(self) -> float: ...  # noqa: D102
+    @property
+    def init_std_h(self) -> float: ...  # noqa: D102
+    @property
+    def activation_derivative(self) -> str: ...  # noqa: D102
 
 
 class ObserverArrays(NamedTuple):
