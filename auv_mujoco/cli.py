@@ -61,6 +61,9 @@ def build_parser() -> argparse.ArgumentParser:
                      "baselines pid (body-frame PID) and smc (conventional sliding mode)")
     run.add_argument("--plant", default="analytic", help="plant to simulate (default: analytic)")
     run.add_argument("--out", required=True, type=Path, metavar="DIR", help="output directory")
+    run.add_argument("--record", type=Path, default=None, metavar="FILE.rrd",
+                     help="also write a Rerun recording (open it with `auv-testbed view FILE.rrd`)")
+    run.add_argument("--figures", action="store_true", help="also write figures to DIR/figures")
 
     audit = sub.add_parser("audit", help="check a parameter set for the model's structural properties",
                            description="Generic checks of the model and controller for any "
@@ -81,6 +84,18 @@ def build_parser() -> argparse.ArgumentParser:
                      help="worker processes (default: the number of cores)")
     rep.add_argument("--plants", nargs="+", default=["analytic"], metavar="PLANT",
                      help="plants to run (default: analytic)")
+    rep.add_argument("--no-artifacts", action="store_true",
+                     help="skip recordings, figures and the report (claims tables only)")
+
+    report = sub.add_parser("report", help="rebuild the report of a reproduction without simulating",
+                            description="Rebuild DIR/report.md and DIR/report.html from the runs, "
+                            "metrics and claims saved in DIR by `auv-testbed reproduce`.")
+    report.add_argument("directory", type=Path, metavar="DIR", help="a reproduce output directory")
+
+    view = sub.add_parser("view", help="open a Rerun recording",
+                          description="Start the Rerun viewer on FILE.rrd where a display exists; "
+                          "otherwise print how to open it.")
+    view.add_argument("recording", type=Path, metavar="FILE.rrd")
     sweep = sub.add_parser("sweep", help="run a robustness campaign (Monte-Carlo draws, gain grids)",
                            description="Run or resume the campaign described by CAMPAIGN.toml "
                            "(docs/campaigns.md). Finished runs are kept when interrupted; rerun the "
@@ -131,9 +146,18 @@ def _cmd_run(args: argparse.Namespace) -> int:
                    controller=args.controller, plant=args.plant,
                    sources={"scenario": sc_src, "vehicle": v_src, "gains": g_src, "observer": o_src})
     tmp = prepare_output_dir(args.out)
+    record_tmp = None
+    if args.record is not None:
+        if args.record.suffix != ".rrd":
+            raise ConfigError(f"--record {args.record}: the file name must end in .rrd")
+        if not args.record.absolute().parent.is_dir():
+            raise ConfigError(f"cannot write recording {args.record}: no such directory")
+        record_tmp = tmp / "recording.rrd"
     try:
         result = execute(spec)
-        write_run(tmp, result)
+        write_run(tmp, result, recording=record_tmp, figures=args.figures)
+        if record_tmp is not None:
+            os.replace(record_tmp, args.record)
         commit_output_dir(tmp, args.out)
     except BaseException:
         discard_output_dir(tmp)
@@ -170,17 +194,37 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers must be at least 1, got {args.workers}")
     start = time.perf_counter()
-    summary = run_reproduce(args.out, plants=args.plants, workers=args.workers)
+    summary = run_reproduce(args.out, plants=args.plants, workers=args.workers,
+                            artifacts=not args.no_artifacts)
     held = sum(r["verdict"] == "holds" for row in summary["claims"] for r in row["results"].values())
     total = sum(len(row["results"]) for row in summary["claims"])
     print((args.out / "claims.md").read_text())
+    report = "" if args.no_artifacts else f", {args.out}/report.html"
     print(f"{held} of {total} claim checks hold; {len(summary['runs'])} runs in "
-          f"{time.perf_counter() - start:.1f} s. Results: {args.out}/claims.md, "
-          f"{args.out}/claims.json")
+          f"{time.perf_counter() - start:.1f} s. Results: {args.out}/claims.md{report}")
     return 0
 
 
-COMMANDS = {"run": _cmd_run, "audit": _cmd_audit, "reproduce": _cmd_reproduce, "sweep": _cmd_sweep}
+def _cmd_report(args: argparse.Namespace) -> int:
+    from auv_mujoco.report import write_report
+
+    if not (args.directory / "claims.json").exists():
+        raise ConfigError(f"{args.directory}: not a reproduce output directory (no claims.json)")
+    path = write_report(args.directory)
+    print(f"report: {path} and {path.with_suffix('.html')}")
+    return 0
+
+
+def _cmd_view(args: argparse.Namespace) -> int:
+    from auv_mujoco.recording import open_viewer
+
+    if not args.recording.is_file():
+        raise ConfigError(f"{args.recording}: no such recording")
+    return open_viewer(args.recording)
+
+
+COMMANDS = {"run": _cmd_run, "audit": _cmd_audit, "reproduce": _cmd_reproduce, "sweep": _cmd_sweep,
+            "report": _cmd_report, "view": _cmd_view}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -10,7 +10,14 @@ class ConfigError(ValueError):
 
 
 class UnrepresentableParams(ConfigError):  # noqa: N818 - the name runs record
-    """A parameter set that a plant cannot represent (e.g. a negative inertia in MuJoCo).
+    """A vehicle parameter set that a plant cannot represent (e.g. a negative inertia in MuJoCo).
 
-    Raised per run with the reason; ``reproduce`` and campaigns record it and carry on.
+    ``plant`` names the plant, ``reasons`` lists every violated condition. ``reproduce`` and
+    campaigns record it per run and carry on; it is a :class:`ConfigError`, so a single run on
+    the command line reports it on one line (catch it *before* ``ConfigError`` to tell them apart).
     """
+
+    def __init__(self, plant: str, reasons: list[str]) -> None:
+        self.plant = plant
+        self.reasons = list(reasons)
+        super().__init__(f"plant {plant} cannot represent this vehicle: " + "; ".join(reasons))

@@ -62,8 +62,31 @@ def resolved_config(spec: RunSpec) -> dict[str, Any]:
     })
 
 
-def write_run(directory: Path, result: RunResult) -> None:
-    """Write the three files of a run into an existing directory (each atomically)."""
-    result.trajectory.sampled(result.spec.scenario.sample_every).save_npz(directory / "trajectory.npz")
+def write_run(directory: Path, result: RunResult, *, recording: Path | None = None,
+              figures: bool = False) -> None:
+    """Write the files of a run into an existing directory (each atomically).
+
+    Always ``trajectory.npz``, ``metrics.json``, ``config.json``; with ``recording`` the Rerun
+    recording of the stored samples at that path; with ``figures`` the per-run figures in
+    ``directory/figures``.
+    """
+    sampled = result.trajectory.sampled(result.spec.scenario.sample_every)
+    config = resolved_config(result.spec)
+    sampled.save_npz(directory / "trajectory.npz")
     write_json(directory / "metrics.json", result.metrics)
-    write_json(directory / "config.json", resolved_config(result.spec))
+    if recording is not None:
+        from auv_mujoco.recording import record_run
+
+        record_run(recording, sampled, config)
+    if figures:
+        from auv_mujoco.figures import run_figures
+
+        run_figures(directory / "figures", sampled, result.metrics, run_title(result.spec), config=config)
+    write_json(directory / "config.json", config)
+
+
+def run_title(spec: RunSpec) -> str:
+    """A short title: scenario, controller, plant and the preset names."""
+    src = {k: v.removeprefix("preset:").removeprefix("file:") for k, v in spec.sources.items()}
+    return (f"{spec.scenario.name}, {spec.controller} on {spec.plant}, "
+            f"{src.get('vehicle', '?')}/{src.get('gains', '?')}")

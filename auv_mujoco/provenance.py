@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import platform
 import subprocess
 from importlib import metadata
@@ -11,8 +12,9 @@ PACKAGES = ("auv-mujoco-testbed", "numpy", "numba", "scipy", "mujoco", "dm-contr
             "matplotlib")
 
 
+@functools.cache
 def package_versions() -> dict[str, str | None]:
-    """Installed versions of the packages that can change a result (None if absent)."""
+    """Installed versions of the packages that can change a result (None if absent); cached."""
     versions: dict[str, str | None] = {"python": platform.python_version()}
     for name in PACKAGES:
         try:
@@ -22,6 +24,7 @@ def package_versions() -> dict[str, str | None]:
     return versions
 
 
+@functools.cache
 def git_revision() -> str | None:
     """The repository's HEAD revision, with ``-dirty`` if the tree has changes; None outside git."""
     root = Path(__file__).resolve().parent.parent

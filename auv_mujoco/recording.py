@@ -7,18 +7,19 @@ entity                         archetype            content (units)
 =============================  ===================  =============================================
 ``/world``                     ViewCoordinates      right-handed, z up (static)
 ``/world/axes``                Arrows3D             world x, y, z axes, 1 m each (static)
-``/world/vehicle``             Transform3D          pose: translation x, y, z (m); yaw psi (and
-                                                    roll, pitch when the plant records them)
+``/world/vehicle``             Transform3D          pose every ``SCENE_DT_S``: translation x, y, z
+                                                    (m); yaw psi (and roll, pitch when recorded)
 ``/world/vehicle/hull``        Ellipsoids3D/Boxes   the hull (static, body frame)
 ``/world/vehicle/disturbance`` Arrows3D             Delta, body frame, ``DIST_SCALE_M_PER_N``
+                                                    (only when a disturbance acts)
 ``/world/path``                LineStrips3D         the travelled path of the whole run (static)
 ``/world/reference/path``      LineStrips3D         the reference path (static)
-``/world/reference/point``     Points3D             the reference point over time
+``/world/reference/point``     Points3D             the reference point over time (static when
+                                                    the reference is constant)
 ``/plots/eta/<dof>``           Scalars (2)          [eta, eta_d] per DOF: x, y, z (m, up), psi (rad)
 ``/plots/nu``                  Scalars (4)          u, v, w (m/s), r (rad/s)
 ``/plots/tau``                 Scalars (2)          X, Y (N)
-``/plots/sliding/S``, ``s1``,  Scalars (2)          sliding surfaces, eqs. (16), (17)
-``s2``
+``/plots/sliding``             Scalars (6)          S_1, S_2, s1_x, s1_y, s2_z, s2_psi, eqs. (16-17)
 ``/plots/w_norm``              Scalars (1)          ||W-hat||_F (only with an observer)
 ``/plots/phi``                 Scalars (1)          heave invariant Phi (N s)
 ``/plots/disturbance``         Scalars (2)          Delta_X, Delta_Y (N, body)
@@ -27,7 +28,10 @@ entity                         archetype            content (units)
 =============================  ===================  =============================================
 
 Every time series is sent in bulk with ``send_columns`` (one call per entity, not per
-sample). The default blueprint puts the 3D view beside tabs of grouped time-series panels.
+sample) at the trajectory's own rate; the 3D scene is thinned to ``SCENE_DT_S`` (25 Hz), which
+plays back smoothly and keeps the file and the write time small (the cost of a recording
+grows with the number of rows and entities, so related series share one entity). The
+default blueprint puts the 3D view beside tabs of grouped time-series panels.
 The resolved configuration is stored as recording properties: ``config`` (one JSON string per
 top-level key of ``config.json``, plus ``json``, the whole), ``run`` (seed, git revision,
 controller, plant, scenario, status) and ``versions`` (package versions).
@@ -35,6 +39,7 @@ controller, plant, scenario, status) and ``versions`` (package versions).
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import shutil
@@ -224,10 +229,11 @@ def _log_scene(rec: Any, tr: Trajectory, hull: HullShape) -> None:
     rec.log("/world/vehicle", rr.TransformAxes3D(BODY_AXIS_M), static=True)
     rec.log("/world/vehicle/hull", _hull_archetype(hull), static=True)
     if tr.n:
-        rec.log("/world/path", rr.LineStrips3D([tr.eta[:, :3]], colors=[_BLUE], radii=0.02,
+        idx = scene_indices(tr)
+        rec.log("/world/path", rr.LineStrips3D([tr.eta[idx, :3]], colors=[_BLUE], radii=0.02,
                                                labels=["travelled path"]), static=True)
         rec.log("/world/reference/path", rr.LineStrips3D(
-            [tr.eta_d[:, :3]], colors=[_GREY], radii=0.01, labels=["reference"]), static=True)
+            [tr.eta_d[idx, :3]], colors=[_GREY], radii=0.01, labels=["reference"]), static=True)
 
 
 def _hull_archetype(hull: HullShape) -> Any:
@@ -331,6 +337,13 @@ def _send_series(rec: Any, tr: Trajectory) -> None:
 
 def default_blueprint(tr: Trajectory) -> Any:
     """The 3D scene beside tabs of grouped time-series panels."""
+    has_w = not bool(np.all(np.isnan(tr.w_norm)))
+    return _blueprint(has_w, any(k in tr.extra for k in ATTITUDE),
+                      any(k not in ATTITUDE for k in tr.extra))
+
+
+@functools.lru_cache(maxsize=8)
+def _blueprint(has_w: bool, has_attitude: bool, has_extra: bool) -> Any:
     import rerun.blueprint as rrb
 
     def ts(origin: str, name: str) -> Any:
@@ -342,12 +355,12 @@ def default_blueprint(tr: Trajectory) -> Any:
                       ts("/plots/nu", "nu (m/s, rad/s)"), grid_columns=1, name="inputs")
     diag = [ts("/plots/sliding", "sliding surfaces S, s1, s2"),
             ts("/plots/phi", "heave invariant Phi (N s)")]
-    if not np.all(np.isnan(tr.w_norm)):
+    if has_w:
         diag.append(ts("/plots/w_norm", "||W-hat||_F"))
     tabs = [tracking, inputs, rrb.Grid(*diag, grid_columns=2, name="diagnostics")]
-    if any(k in tr.extra for k in ATTITUDE):
+    if has_attitude:
         tabs.append(ts("/plots/attitude", "roll, pitch (rad)"))
-    if any(k not in ATTITUDE for k in tr.extra):
+    if has_extra:
         tabs.append(ts("/plots/extra", "plant channels"))
     scene = rrb.Spatial3DView(origin="/world", name="scene (z up)")
     return rrb.Blueprint(

@@ -75,19 +75,24 @@ def jobs(plants: Sequence[str] = ("analytic",)) -> list[Job]:
     return out
 
 
-def _execute_job(job: Job, run_root: Path) -> tuple[dict[str, Any], float, dict[str, Any]]:
+def _execute_job(job: Job, run_root: Path, artifacts: bool) -> tuple[dict[str, Any], float, dict[str, Any]]:
     directory = run_root / job.run_id
     directory.mkdir(parents=True)
     result = execute(job.spec)
-    write_run(directory, result)
+    write_run(directory, result, recording=directory / "recording.rrd" if artifacts else None,
+              figures=artifacts)
     s = job.spec
     report = run_audit(s.vehicle, s.gains, s.observer, s.scenario).to_dict()
     return result.metrics, result.wall_s, report
 
 
 def run_reproduce(out: Path, *, plants: Sequence[str] = ("analytic",), workers: int | None = None,
-                  progress: bool = True) -> dict[str, Any]:
-    """Run the matrix into ``out`` and return the claims summary (also in ``out/claims.json``)."""
+                  progress: bool = True, artifacts: bool = True) -> dict[str, Any]:
+    """Run the matrix into ``out`` and return the claims summary (also in ``out/claims.json``).
+
+    With ``artifacts`` each run also gets its Rerun recording and figures, and the directory
+    gets the overlay figures and ``report.md`` / ``report.html``.
+    """
     tmp = prepare_output_dir(out, marker=MARKER)
     try:
         all_jobs = jobs(plants)
@@ -96,7 +101,7 @@ def run_reproduce(out: Path, *, plants: Sequence[str] = ("analytic",), workers: 
         audits: dict[str, dict[str, Any]] = {}
         n_workers = workers or os.cpu_count() or 1
         with ProcessPoolExecutor(max_workers=n_workers) as pool:
-            futures = {pool.submit(_execute_job, job, tmp / "runs"): job for job in all_jobs}
+            futures = {pool.submit(_execute_job, job, tmp / "runs", artifacts): job for job in all_jobs}
             bar = tqdm(total=len(futures), desc="reproduce", unit="run", disable=not progress or None)
             for future in as_completed(futures):
                 run_id = futures[future].run_id
@@ -108,6 +113,12 @@ def run_reproduce(out: Path, *, plants: Sequence[str] = ("analytic",), workers: 
         write_json(tmp / "audit.json", summary["audit"])
         write_json(tmp / "claims.json", summary)
         (tmp / "claims.md").write_text(claims_markdown(summary))
+        if artifacts:
+            from auv_mujoco.figures import reproduce_figures
+            from auv_mujoco.report import write_report
+
+            reproduce_figures(tmp / "figures", summary, tmp / "runs")
+            write_report(tmp)
         commit_output_dir(tmp, out)
     except BaseException:
         discard_output_dir(tmp)

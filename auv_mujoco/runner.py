@@ -89,6 +89,8 @@ CONTROLLERS: dict[str, Callable[[RunSpec, PaperNominalModel], Controller]] = {
     "smc": _make_smc,
 }
 HSMC_FAMILY = ("adaptive-hsmc", "ideal-hsmc")
+#: MuJoCo plants with a compiled closed loop for the HSMC family (auv_mujoco.mujoco_loop).
+MUJOCO_FAST_PLANTS = ("mujoco-4dof", "mujoco-6dof")
 
 
 def nominal_model(spec: RunSpec) -> PaperNominalModel:
@@ -105,8 +107,14 @@ def run(spec: RunSpec, *, stepwise: bool = False) -> Trajectory:
         raise ConfigError(
             f"unknown controller '{spec.controller}': expected one of {', '.join(CONTROLLERS)}"
         )
-    if spec.plant == "analytic" and spec.controller in HSMC_FAMILY and not stepwise:
-        return _run_fast(spec)
+    if spec.controller in HSMC_FAMILY and not stepwise:
+        if spec.plant == "analytic":
+            return _run_fast(spec)
+        if spec.plant in MUJOCO_FAST_PLANTS:
+            from auv_mujoco.mujoco_loop import run_fast
+
+            trajectory: Trajectory = run_fast(spec)
+            return trajectory
     plant = make_plant(spec.plant, spec.vehicle, spec.scenario, **spec.plant_options)
     controller = CONTROLLERS[spec.controller](spec, nominal_model(spec))
     return run_stepwise(spec.scenario, plant, controller, spec.vehicle)

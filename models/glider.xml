@@ -8,7 +8,7 @@
   those of paper-corrected, so that the file on its own is a valid model of it.
 
   Frames: the body frame is the paper's body origin (x forward, y starboard-ish as in eq. 3,
-  z up as in MuJoCo's world). Surge and sway thrust act at the origin (site "thrust"), as the
+  z up as in MuJoCo's world). Surge and sway thrust act at the origin (sites "surge_thrust", "sway_thrust"), as the
   paper's tau enters the surge/sway rows without a yaw moment.
 -->
 <mujoco model="glider">
@@ -33,7 +33,8 @@
            mass (the inertial above is the vehicle's) and does not collide. -->
       <geom name="hull" type="ellipsoid" size="0.595459 0.0850656 0.0850656" pos="0.5 0.5 0.02"
             mass="0"/>
-      <site name="thrust" pos="0 0 0"/>
+      <site name="surge_thrust" pos="0 0 0"/>
+      <site name="sway_thrust" pos="0 0 0"/>
       <site name="imu" pos="0 0 0"/>
       <site name="cob" pos="0.5 0.5 0.02"/>
     </body>
@@ -41,8 +42,8 @@
 
   <actuator>
     <!-- body-frame surge force X and sway force Y (N) at the body origin, eq. (2) -->
-    <motor name="surge" class="glider" site="thrust" gear="1 0 0 0 0 0"/>
-    <motor name="sway" class="glider" site="thrust" gear="0 1 0 0 0 0"/>
+    <motor name="surge" class="glider" site="surge_thrust" gear="1 0 0 0 0 0"/>
+    <motor name="sway" class="glider" site="sway_thrust" gear="0 1 0 0 0 0"/>
   </actuator>
 
   <sensor>

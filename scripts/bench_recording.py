@@ -4,7 +4,8 @@ Both are measured side by side in one process (alternating, after one warm-up of
 JIT compilation, ``import rerun`` and Rerun's first-use start-up are not counted; the
 one-off cold cost is printed separately). The recording is of the trajectory as
 ``write_run`` stores it, sampled at ``scenario.sample_dt_s`` (100 Hz for the paper
-scenarios). Acceptance (issue 4): the ratio is at most 1.10.
+scenarios); the resolved configuration is computed once beforehand, since ``write_run``
+computes it for ``config.json`` with or without a recording. Acceptance (issue 4): the ratio is at most 1.10.
 
     .venv/bin/python scripts/bench_recording.py [--scenario paper-s1] [--repeats 5]
 """
@@ -27,13 +28,13 @@ def _execute_only(spec) -> float:
     return time.perf_counter() - start
 
 
-def _execute_and_record(spec, path: Path) -> tuple[float, float]:
+def _execute_and_record(spec, path: Path, config: dict) -> tuple[float, float]:
     from auv_mujoco.recording import record_run
 
     start = time.perf_counter()
     result = execute(spec)
     mid = time.perf_counter()
-    record_run(path, result.trajectory.sampled(spec.scenario.sample_every), resolved_config(spec))
+    record_run(path, result.trajectory.sampled(spec.scenario.sample_every), config)
     end = time.perf_counter()
     return end - start, end - mid
 
@@ -47,14 +48,16 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "run.rrd"
         _execute_only(spec)  # JIT warm-up
+        # config.json's content, which write_run computes anyway (git and package look-ups).
+        config = resolved_config(spec)
         start = time.perf_counter()
-        from auv_mujoco.recording import record_run  # noqa: F401 - imports rerun
+        import rerun  # noqa: F401 - record_run imports it lazily; this is its one-off cost
         import_s = time.perf_counter() - start
-        cold = _execute_and_record(spec, path)[1]
+        cold = _execute_and_record(spec, path, config)[1]
         base, with_rec, rec_only = [], [], []
         for _ in range(args.repeats):
             base.append(_execute_only(spec))
-            total, rec = _execute_and_record(spec, path)
+            total, rec = _execute_and_record(spec, path, config)
             with_rec.append(total)
             rec_only.append(rec)
         size_mb = path.stat().st_size / 1e6

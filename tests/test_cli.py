@@ -138,7 +138,7 @@ def test_refuses_to_overwrite_a_foreign_directory(tmp_path: Path) -> None:
 
 def test_reproduce_writes_claims_for_every_configuration(tmp_path: Path) -> None:
     out = tmp_path / "rep"
-    res = cli("reproduce", "--out", str(out), "--workers", "2")
+    res = cli("reproduce", "--out", str(out), "--workers", "2", "--no-artifacts")
     assert res.returncode == 0, res.stderr
     summary = json.loads((out / "claims.json").read_text())
     assert len(summary["runs"]) == 18

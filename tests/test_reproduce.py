@@ -18,8 +18,8 @@ def test_matrix_covers_presets_and_printed_observer() -> None:
 
 
 def test_serial_and_parallel_reproduce_are_bit_identical(tmp_path: Path) -> None:
-    serial = run_reproduce(tmp_path / "serial", workers=1, progress=False)
-    parallel = run_reproduce(tmp_path / "parallel", workers=2, progress=False)
+    serial = run_reproduce(tmp_path / "serial", workers=1, progress=False, artifacts=False)
+    parallel = run_reproduce(tmp_path / "parallel", workers=2, progress=False, artifacts=False)
     for run_id in serial["runs"]:
         assert serial["runs"][run_id]["metrics"] == parallel["runs"][run_id]["metrics"]
         a = Trajectory.load_npz(tmp_path / "serial" / "runs" / run_id / "trajectory.npz")

@@ -19,6 +19,8 @@ if TYPE_CHECKING:
 #: plant name -> "module:factory"; a factory is ``f(vehicle, scenario, **options) -> Plant``.
 PLANT_FACTORIES: dict[str, str] = {
     "analytic": "auv_mujoco.plants.analytic:AnalyticPlant",
+    "mujoco-4dof": "auv_mujoco.plants.mujoco4dof:Mujoco4DofPlant",
+    "mujoco-6dof": "auv_mujoco.plants.mujoco6dof:Mujoco6DofPlant",
 }
 
 
