@@ -50,7 +50,8 @@ def check_state(x: np.ndarray, limits: np.ndarray) -> int:
 @njit(cache=True)
 def simulate_hsmc_analytic(model: ModelArrays, f2_printed: bool, ca: HsmcArrays, oa: ObserverArrays,
                            ost: ObserverState, use_observer: bool, ref: np.ndarray, dist: np.ndarray,
-                           dist_body: bool, current: np.ndarray, x: np.ndarray, dt_c: float, n_sub: int, n_steps: int,
+                           dist_body: bool, current: np.ndarray, x: np.ndarray, dt_c: float, n_sub: int,
+                           n_steps: int,
                            limits: np.ndarray, out_x: np.ndarray, out_tau: np.ndarray,
                            out_diag: np.ndarray, out_ref: np.ndarray, out_dist: np.ndarray
                            ) -> tuple[int, int]:

@@ -33,7 +33,6 @@ from auv_mujoco.params import (
 from auv_mujoco.plants import make_plant
 from auv_mujoco.plants.base import Plant
 from auv_mujoco.scenarios import Scenario
-from auv_mujoco.signals import reference_at
 from auv_mujoco.trajectory import Trajectory
 from controllers.baselines import BodyFramePID, ConventionalSMC
 from controllers.hsmc import DIAG_SIZE, IdealHSMC

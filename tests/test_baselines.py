@@ -24,7 +24,8 @@ def test_smc_gives_its_reaching_law_with_the_exact_model() -> None:
         eta_d, eta_d_dot = rng.uniform(-3, 3, 4), np.zeros(4)
         tau = ctrl.step(0.0, eta, nu, eta_d, eta_d_dot).copy()
         s = ctrl.diagnostics()[0:2].copy()
-        nu_dot = np.linalg.solve(mass, np.r_[tau, 0, 0] - (m.coriolis_matrix(p, nu) + m.damping_matrix(p, nu)) @ nu)
+        cd = m.coriolis_matrix(p, nu) + m.damping_matrix(p, nu)
+        nu_dot = np.linalg.solve(mass, np.r_[tau, 0, 0] - cd @ nu)
         j = m.rotation(eta[3])[:2, :2]
         jdot = nu[3] * np.array([[0.0, -1.0], [1.0, 0.0]]) @ j
         s_dot = jdot @ nu[:2] + j @ nu_dot[:2] + lam * (j @ nu[:2])

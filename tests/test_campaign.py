@@ -116,7 +116,8 @@ def _spec(extra: str, draws: int = 4000):
 
 
 def test_drawn_parameters_follow_their_distributions() -> None:
-    spec = _spec('[parameters]\nX_u = { relative = 0.2 }\nN_r = { absolute = 1.5, distribution = "normal" }\n')
+    spec = _spec('[parameters]\nX_u = { relative = 0.2 }\n'
+                 'N_r = { absolute = 1.5, distribution = "normal" }\n')
     xu = np.array([spec.draw_inputs(d)[0]["vehicle.X_u"] for d in range(spec.draws)])
     nr = np.array([spec.draw_inputs(d)[0]["vehicle.N_r"] for d in range(spec.draws)])
     x0, n0 = spec.vehicle.X_u, spec.vehicle.N_r
