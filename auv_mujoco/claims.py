@@ -115,6 +115,7 @@ CLAIMS: tuple[Claim, ...] = (
 def judge(claim: Claim, metrics: dict[str, Any]) -> dict[str, Any]:
     """Measured value and verdict of ``claim`` on one run's metrics."""
     if metrics["status"] != "ok":
-        return {"measured": None, "verdict": NOT_MEASURED, "note": metrics.get("cause")}
+        return {"measured": None, "verdict": NOT_MEASURED,
+                "note": f"{metrics['status']}: {metrics.get('cause')}"}
     value = claim.measure(metrics)
     return {"measured": value, "verdict": HOLDS if claim.judge(value) else FAILS, "note": None}

@@ -82,8 +82,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="output directory (default: runs/reproduce)")
     rep.add_argument("--workers", type=int, default=None, metavar="N",
                      help="worker processes (default: the number of cores)")
-    rep.add_argument("--plants", nargs="+", default=["analytic"], metavar="PLANT",
-                     help="plants to run (default: analytic)")
+    rep.add_argument("--plants", nargs="+", default=["analytic", "mujoco-4dof", "mujoco-6dof"],
+                     metavar="PLANT", help="plants to run (default: analytic mujoco-4dof mujoco-6dof)")
     rep.add_argument("--no-artifacts", action="store_true",
                      help="skip recordings, figures and the report (claims tables only)")
 

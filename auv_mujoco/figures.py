@@ -542,7 +542,7 @@ def load_run(run_root: Path, run_id: str, label: str) -> RunData:
 
 def build_reproduce_figures(summary: dict[str, Any], run_root: Path) -> dict[str, Figure]:
     """Per scenario every configuration overlaid, and the printed-observer runs; by file stem."""
-    runs = summary["runs"]
+    runs = {rid: r for rid, r in summary["runs"].items() if r["metrics"]["status"] != "unrepresentable"}
     scenarios = list(dict.fromkeys(r["scenario"] for r in runs.values()))
     figs: dict[str, Figure] = {}
     for scenario in scenarios:

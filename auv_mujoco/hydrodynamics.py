@@ -15,7 +15,23 @@ buoyancy (4-DOF)               ``+B`` on the z slide (no roll, no pitch)        
 disturbance                    ``[Delta_X, Delta_Y]`` at the origin               E-DIST
 =============================  ===============================================  ==========
 
-``nu = [u, v, w, p, q, r]`` is the body twist of the origin. On the 4-DOF chain (world slides
+``nu = [u, v, w, p, q, r]`` is the body twist of the origin.
+
+Ocean current. The scenario's world-frame horizontal water velocity ``V = [V_x, V_y]``
+(irrotational, held over each physics step, :meth:`Scenario.current_samples`) sits in the
+parameter vector at ``P_CUR``; :func:`advance_plant` writes the step's row there (and into
+``model.opt.wind`` for ``fluid="mujoco"``) before each ``mj_step``, so it is the same at all
+four RK4 stages. Every hydrodynamic term above except buoyancy and the disturbance is
+evaluated at the velocity relative to the water, ``nu_r = nu - nu_c``,
+``nu_c = [R^T (V_x, V_y, 0); 0, 0, 0]``: damping ``D(nu_r) nu_r``, the Kirchhoff terms with
+``[p; h] = M_A nu_r``, and the added-mass inertia ``-M_A nu_r_dot`` with
+``nu_r_dot = nu_dot - nu_c_dot``, ``nu_c_dot = -(w x v_c)`` (the held current turning in the
+body frame), so that ``h`` becomes ``-(w x v_r)``. MuJoCo's rigid body stays on the ground
+velocity: with ``C_RB`` depending on the angular velocity only, ``M_RB nu_dot + C_RB nu =
+M_RB nu_r_dot + C_RB nu_r`` (Fossen 2011, Property 8.1), which is the analytic model of
+``model4dof.state_derivative``. With ``fluid="mujoco"`` MuJoCo's ellipsoid model subtracts
+``opt.wind`` (the medium velocity) itself. In still water ``nu_r = nu`` is not even formed:
+the arithmetic is that of the still-water code, bit for bit. On the 4-DOF chain (world slides
 x, y, z and a yaw hinge) ``p = q = 0`` and the Kirchhoff terms reduce exactly to the paper's
 ``C_A`` with ``a1 = X_udot u + X_wdot w``, ``a2 = Y_vdot v + Y_rdot r``. With
 ``fluid="mujoco"`` the damping and the Coriolis rows are left to MuJoCo's ellipsoid model and
@@ -158,14 +174,15 @@ P_DAMP = 42  # (11) X_u, X_uu, Y_v, Y_vv, Z_w, Z_ww, Z_0, N_r, N_rr, K_p, M_q
 P_DIST = 53  # (6) disturbance table (2, 3) of Scenario.disturbance_table()
 P_DIST_BODY = 59  # 1.0: disturbance rows are body-frame forces; 0.0: world-frame
 P_ARM = 60  # (6) joint armature of the model (subtracted from dM)
-P_SIZE = 66
+P_CUR = 66  # (2) world-frame current [V_x, V_y] (m/s) of the physics step being taken
+P_SIZE = 68
 D_XU, D_XUU, D_YV, D_YVV, D_ZW, D_ZWW, D_Z0, D_NR, D_NRR, D_KP, D_MQ = range(11)
 
 S_SIZE = 256  # scratch per binding (float64)
 
 # registry rows: [d, params, scratch, qpos, qvel, qfrc_passive, qfrc_actuator, qfrc_applied,
-#                 time, nv, m, ctrl, 0...]
-R_D, R_PAR, R_SCR, R_QPOS, R_QVEL, R_QFP, R_QFA, R_QFAPP, R_TIME, R_NV, R_M, R_CTRL = range(12)
+#                 time, nv, m, ctrl, &model.opt.wind, 0...]
+R_D, R_PAR, R_SCR, R_QPOS, R_QVEL, R_QFP, R_QFA, R_QFAPP, R_TIME, R_NV, R_M, R_CTRL, R_WIND = range(13)
 N_SLOTS, ROW = 64, 16
 _REGISTRY = np.zeros((N_SLOTS, ROW), dtype=np.int64)
 _REGISTRY_ADDR = _REGISTRY.ctypes.data
@@ -220,11 +237,28 @@ def body_map(kind: int, qpos: np.ndarray, qvel: np.ndarray, rot: np.ndarray, tma
 
 
 @njit(cache=True)
-def hydro_wrench(par: np.ndarray, t: float, rot: np.ndarray, nu: np.ndarray, out: np.ndarray) -> None:
-    """Body wrench at the origin of every term except ``-M_A nu_dot`` (N, N m), into ``out`` (6).
+def relative_velocity(par: np.ndarray, rot: np.ndarray, nu: np.ndarray, nu_r: np.ndarray) -> bool:
+    """``nu_r = nu - nu_c``, ``nu_c = [R^T (V_x, V_y, 0); 0]`` with the current at ``P_CUR``.
 
-    Includes ``-M_A h`` with ``h = [-w x v; 0]``, the part of ``-M_A nu_dot`` that does not
-    depend on ``qacc``.
+    Returns False (and leaves ``nu_r`` alone) in still water, where ``nu_r = nu``.
+    """
+    vx, vy = par[P_CUR], par[P_CUR + 1]
+    if vx == 0.0 and vy == 0.0:
+        return False
+    for i in range(3):
+        nu_r[i] = nu[i] - (rot[0, i] * vx + rot[1, i] * vy)
+    for i in range(3, 6):
+        nu_r[i] = nu[i]
+    return True
+
+
+@njit(cache=True)
+def hydro_wrench(par: np.ndarray, t: float, rot: np.ndarray, nu: np.ndarray, out: np.ndarray) -> None:
+    """Body wrench at the origin of every term except ``-M_A T qacc`` (N, N m), into ``out`` (6).
+
+    ``nu`` is the velocity relative to the water (the ground velocity in still water).
+    Includes ``-M_A h`` with ``h = [-w x v; 0]``, the part of ``-M_A nu_r_dot`` that does not
+    depend on ``qacc`` (with ``v`` relative, ``h`` carries ``-nu_c_dot`` of the held current).
     """
     u, v, w, p, q, r = nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]
     ma = par[P_MA:P_MA + 36].reshape((6, 6))
@@ -325,6 +359,7 @@ def _apply(m: object, d: object, row: np.ndarray) -> None:
     rot = scr[42:51].reshape((3, 3))
     tmat = scr[51:51 + 6 * nv].reshape((6, nv))
     nu = scr[87:93]
+    nu_r = scr[225:231]
     f6 = scr[93:99]
     force = scr[99:105]
     qh = scr[105:111]
@@ -334,7 +369,10 @@ def _apply(m: object, d: object, row: np.ndarray) -> None:
     _mj_fwdActuation(m, d)
     kind = int(par[P_KIND])
     body_map(kind, qpos, qvel, rot, tmat, nu)
-    hydro_wrench(par, t, rot, nu, f6)
+    if relative_velocity(par, rot, nu, nu_r):
+        hydro_wrench(par, t, rot, nu_r, f6)
+    else:
+        hydro_wrench(par, t, rot, nu, f6)
     ma = par[P_MA:P_MA + 36].reshape((6, 6))
     # dM = T^T M_A T - diag(armature)
     mt = scr[117:117 + 6 * nv].reshape((6, nv))
@@ -418,6 +456,7 @@ class HydroBinding:
         row[R_NV] = model.nv
         row[R_M] = model._address
         row[R_CTRL] = data.ctrl.ctypes.data
+        row[R_WIND] = model.opt.wind.ctypes.data  # a view into mjModel.opt (stable address)
         self.row = row
         with _REGISTRY_LOCK:
             free = np.flatnonzero(_REGISTRY[:, R_D] == 0)
@@ -513,6 +552,46 @@ def heave_work_rate(par: np.ndarray, u: float, w: float) -> float:
 
 
 @njit(cache=True)
+def relative_heave_work_rate(par: np.ndarray, rot: np.ndarray, x: np.ndarray) -> float:
+    """:func:`heave_work_rate` at the velocity relative to the water (current at ``P_CUR``).
+
+    ``u_r = u - e_x^T R^T V``, ``w_r = w - e_z^T R^T V`` (``w_r = w`` on the 4-DOF chain), as in
+    ``model4dof.state_derivative``; in still water exactly :func:`heave_work_rate` of ``u, w``.
+    """
+    vx, vy = par[P_CUR], par[P_CUR + 1]
+    if vx == 0.0 and vy == 0.0:
+        return heave_work_rate(par, x[4], x[6])
+    return heave_work_rate(par, x[4] - (rot[0, 0] * vx + rot[1, 0] * vy),
+                           x[6] - (rot[0, 2] * vx + rot[1, 2] * vy))
+
+
+@njit(cache=True)
+def pose_rotation(kind: int, qpos: np.ndarray, rot: np.ndarray) -> None:
+    """Body-to-world rotation of the pose ``qpos`` (4-DOF: yaw only) into (3, 3) ``rot``."""
+    if kind == KIND4:
+        c, s = math.cos(qpos[3]), math.sin(qpos[3])
+        rot[:, :] = 0.0
+        rot[0, 0], rot[0, 1], rot[1, 0], rot[1, 1], rot[2, 2] = c, -s, s, c, 1.0
+    else:
+        quat_to_rot(qpos[3], qpos[4], qpos[5], qpos[6], rot)
+
+
+@njit(cache=True)
+def set_current(row: np.ndarray, par: np.ndarray, vx: float, vy: float) -> None:
+    """Put the world-frame current of the next physics step where the physics reads it.
+
+    ``par[P_CUR]`` for the callback and, with ``fluid="mujoco"``, ``model.opt.wind`` (x, y)
+    for MuJoCo's ellipsoid model (the medium's velocity; its z stays 0).
+    """
+    par[P_CUR] = vx
+    par[P_CUR + 1] = vy
+    if par[P_NATIVE] != 0.0:
+        wind = _f64(row[R_WIND], 3)
+        wind[0] = vx
+        wind[1] = vy
+
+
+@njit(cache=True)
 def project_state(kind: int, qpos: np.ndarray, qvel: np.ndarray, rot: np.ndarray,
                   tmat: np.ndarray, nu6: np.ndarray, x: np.ndarray) -> None:
     """Write the 4-DOF projection (eta, nu) and roll, pitch of the MuJoCo state into ``x``.
@@ -537,11 +616,15 @@ def project_state(kind: int, qpos: np.ndarray, qvel: np.ndarray, rot: np.ndarray
 
 @njit  # not cached: steps MuJoCo through ctypes and bakes the hook's address
 def advance_plant(row: np.ndarray, par: np.ndarray, x: np.ndarray, work: np.ndarray,
-                  tau: np.ndarray, t0: float, n_steps: int, dt: float) -> None:
+                  tau: np.ndarray, t0: float, n_steps: int, dt: float, current: np.ndarray) -> None:
     """Hold ``ctrl = tau``, take ``n_steps`` RK4 steps from ``t0``, update the projection ``x``.
 
-    The heave-work integral is advanced by the trapezoidal rule over each step. ``work`` is a
-    (64,) scratch array. The passive hook is swapped in and restored inside this call.
+    ``current`` is ``Scenario.current_samples()`` (n, 2): physics step j uses row
+    ``min(round(t0 / dt) + j, n - 1)``, held over the step (:func:`set_current`), as
+    ``AnalyticPlant.advance`` does. The heave-work integral (at the relative velocity) is
+    advanced by the trapezoidal rule over each step, both ends with that step's current.
+    ``work`` is a (64,) scratch array. The passive hook is swapped in and restored inside
+    this call.
     """
     kind = int(par[P_KIND])
     nv = row[R_NV]
@@ -559,12 +642,17 @@ def advance_plant(row: np.ndarray, par: np.ndarray, x: np.ndarray, work: np.ndar
     hook[0] = PASSIVE_CALLBACK_ADDR
     m = _to_ptr(row[R_M])
     d = _to_ptr(row[R_D])
+    first = round(t0 / dt)
+    last = current.shape[0] - 1
+    pose_rotation(kind, qpos, rot)  # then kept up to date by project_state
     for j in range(n_steps):
         time[0] = t0 + j * dt
-        rate0 = heave_work_rate(par, x[4], x[6])
+        k = min(first + j, last)
+        set_current(row, par, current[k, 0], current[k, 1])
+        rate0 = relative_heave_work_rate(par, rot, x)
         _mj_step(m, d)
         project_state(kind, qpos, qvel, rot, tmat, nu6, x)
-        x[X_HEAVE] += 0.5 * dt * (rate0 + heave_work_rate(par, x[4], x[6]))
+        x[X_HEAVE] += 0.5 * dt * (rate0 + relative_heave_work_rate(par, rot, x))
     hook[0] = old
 
 
@@ -572,11 +660,7 @@ def advance_plant(row: np.ndarray, par: np.ndarray, x: np.ndarray, work: np.ndar
 def plant_disturbance(kind: int, par: np.ndarray, qpos: np.ndarray, t: float) -> tuple[float, float]:
     """Body-frame disturbance (N) at time t in the pose ``qpos`` (what the callback applies)."""
     rot = np.zeros((3, 3))
-    if kind == KIND4:
-        c, s = math.cos(qpos[3]), math.sin(qpos[3])
-        rot[0, 0], rot[0, 1], rot[1, 0], rot[1, 1], rot[2, 2] = c, -s, s, c, 1.0
-    else:
-        quat_to_rot(qpos[3], qpos[4], qpos[5], qpos[6], rot)
+    pose_rotation(kind, qpos, rot)
     return body_disturbance(par, t, rot)
 
 

@@ -27,12 +27,14 @@ def simulate_hsmc_mujoco(row: np.ndarray, par: np.ndarray, x: np.ndarray, work: 
                          oa: ObserverArrays, ost: ObserverState, use_observer: bool,
                          ref: np.ndarray, dt_c: float, n_sub: int, n_steps: int,
                          limits: np.ndarray, out_x: np.ndarray, out_tau: np.ndarray,
-                         out_diag: np.ndarray, out_ref: np.ndarray, out_dist: np.ndarray
-                         ) -> tuple[int, int]:
+                         out_diag: np.ndarray, out_ref: np.ndarray, out_dist: np.ndarray,
+                         current: np.ndarray) -> tuple[int, int]:
     """Run the loop on the plant bound to ``row`` / ``par`` with projected state ``x``.
 
     Same sampling, bookkeeping and outputs as ``analytic_loop.simulate_hsmc_analytic``;
     ``out_x`` has ``hy.X_SIZE`` columns (``[eta, nu, heave_work, roll, pitch]``).
+    ``current`` is the world-frame current per physics step (``Scenario.current_samples()``),
+    handed to :func:`hy.advance_plant` exactly as the stepwise plant's ``advance`` does.
     """
     nwork = np.zeros(12)
     f1 = np.zeros(2)
@@ -71,7 +73,7 @@ def simulate_hsmc_mujoco(row: np.ndarray, par: np.ndarray, x: np.ndarray, work: 
         out_dist[k, 1] = dy
         if k == n_steps:
             break
-        hy.advance_plant(row, par, x, work, tau, t, n_sub, h)
+        hy.advance_plant(row, par, x, work, tau, t, n_sub, h, current)
     return n_steps + 1, OK
 
 
@@ -102,7 +104,7 @@ def run_fast(spec, plant=None):  # type: ignore[no-untyped-def]
     n, cause = simulate_hsmc_mujoco(
         plant._row, plant.params, plant.x, plant._work, nominal.arrays, nominal.f2_printed,
         controller.arrays, oa, ost, use_observer, sc.reference_table(), sc.control_dt_s,
-        sc.n_substeps, n_steps, limits, out_x, rec.tau, rec.diag, rec.ref, rec.dist)
+        sc.n_substeps, n_steps, limits, out_x, rec.tau, rec.diag, rec.ref, rec.dist, plant.current)
     rec.x[:, :] = out_x[:, : rec.x.shape[1]]
     extra = {}
     if plant.extra_channels():

@@ -208,10 +208,11 @@ class Saved:
         return self._runs[run_id]
 
     def run_ids(self, *, scenario: str | None = None, group: str | None = None) -> list[str]:
-        """Run ids in the summary's order, optionally of one scenario and group."""
+        """Ids of the simulated runs (not the unrepresentable ones) in the summary's order."""
         return [rid for rid, r in self.summary["runs"].items()
                 if (scenario is None or r["scenario"] == scenario)
-                and (group is None or r["group"] == group)]
+                and (group is None or r["group"] == group)
+                and r["metrics"]["status"] != "unrepresentable"]
 
 
 def load_saved(out_dir: Path) -> Saved:
@@ -380,7 +381,7 @@ def failures_section(doc: Document, saved: Saved, figs: FigureRegistry) -> None:
         measured = [rid for rid in run_ids if saved.metrics[rid]["status"] == "ok"]
         for rid in run_ids:
             if saved.metrics[rid]["status"] != "ok":
-                doc.add(Para(f"{saved.summary['runs'][rid]['label']} diverged: "
+                doc.add(Para(f"{saved.summary['runs'][rid]['label']} {saved.metrics[rid]['status']}: "
                              f"{saved.metrics[rid]['cause']}."))
         if not measured:
             continue

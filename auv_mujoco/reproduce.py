@@ -23,7 +23,8 @@ from auv_mujoco import params as P
 from auv_mujoco.atomic import commit_output_dir, discard_output_dir, prepare_output_dir, write_json
 from auv_mujoco.audit import run_audit
 from auv_mujoco.errata import ERRATA
-from auv_mujoco.experiment import execute, write_run
+from auv_mujoco.errors import UnrepresentableParams
+from auv_mujoco.experiment import execute, resolved_config, write_run
 from auv_mujoco.provenance import git_revision, package_versions
 from auv_mujoco.runner import RunSpec
 from auv_mujoco.scenarios import PAPER_SCENARIOS
@@ -58,7 +59,10 @@ def make_spec(scenario: str, vehicle: str, gains: str, observer: str, plant: str
     )
 
 
-def jobs(plants: Sequence[str] = ("analytic",)) -> list[Job]:
+PLANTS = ("analytic", "mujoco-4dof", "mujoco-6dof")
+
+
+def jobs(plants: Sequence[str] = PLANTS) -> list[Job]:
     """The reproduction matrix, in a fixed order."""
     out: list[Job] = []
     for plant in plants:
@@ -78,15 +82,26 @@ def jobs(plants: Sequence[str] = ("analytic",)) -> list[Job]:
 def _execute_job(job: Job, run_root: Path, artifacts: bool) -> tuple[dict[str, Any], float, dict[str, Any]]:
     directory = run_root / job.run_id
     directory.mkdir(parents=True)
-    result = execute(job.spec)
-    write_run(directory, result, recording=directory / "recording.rrd" if artifacts else None,
-              figures=artifacts)
     s = job.spec
     report = run_audit(s.vehicle, s.gains, s.observer, s.scenario).to_dict()
+    try:
+        result = execute(s)
+    except UnrepresentableParams as exc:
+        metrics = unrepresentable_metrics(str(exc))
+        write_json(directory / "metrics.json", metrics)
+        write_json(directory / "config.json", resolved_config(s))
+        return metrics, 0.0, report
+    write_run(directory, result, recording=directory / "recording.rrd" if artifacts else None,
+              figures=artifacts)
     return result.metrics, result.wall_s, report
 
 
-def run_reproduce(out: Path, *, plants: Sequence[str] = ("analytic",), workers: int | None = None,
+def unrepresentable_metrics(reason: str) -> dict[str, Any]:
+    """The metrics record of a run its plant cannot represent: nothing simulated, the reason kept."""
+    return {"status": "unrepresentable", "cause": reason, "t_end": 0.0, "dof": None}
+
+
+def run_reproduce(out: Path, *, plants: Sequence[str] = PLANTS, workers: int | None = None,
                   progress: bool = True, artifacts: bool = True) -> dict[str, Any]:
     """Run the matrix into ``out`` and return the claims summary (also in ``out/claims.json``).
 
@@ -186,8 +201,12 @@ def claims_markdown(summary: dict[str, Any]) -> str:
             cells = []
             for label in labels:
                 r = row["results"].get(label)
-                cells.append("" if r is None else f"{_fmt(r['measured'])} {row['unit']}: "
-                             f"{_MARK[r['verdict']]}")
+                if r is None:
+                    cells.append("")
+                elif r["verdict"] == C.NOT_MEASURED:
+                    cells.append(f"not measured ({str(r['note']).split(':', 1)[0]})")
+                else:
+                    cells.append(f"{_fmt(r['measured'])} {row['unit']}: {_MARK[r['verdict']]}")
             lines.append(f"| {row['text']} | {row['claimed']} | " + " | ".join(cells) + " |")
         lines.append("")
     lines += ["## The printed observer (A_c = [[4, 2], [1, 3]], E-AC)", "",

@@ -138,21 +138,33 @@ def test_refuses_to_overwrite_a_foreign_directory(tmp_path: Path) -> None:
 
 def test_reproduce_writes_claims_for_every_configuration(tmp_path: Path) -> None:
     out = tmp_path / "rep"
-    res = cli("reproduce", "--out", str(out), "--workers", "2", "--no-artifacts")
+    res = cli("reproduce", "--out", str(out), "--workers", "2", "--no-artifacts",
+              "--plants", "analytic", "mujoco-4dof")
     assert res.returncode == 0, res.stderr
     summary = json.loads((out / "claims.json").read_text())
-    assert len(summary["runs"]) == 18
+    assert len(summary["runs"]) == 36
     assert summary["configurations"] == [
-        "analytic:paper-printed/paper-text", "analytic:paper-printed/paper-table",
-        "analytic:paper-corrected/paper-text", "analytic:paper-corrected/paper-table"]
+        f"{plant}:{vehicle}/{gains}" for plant in ("analytic", "mujoco-4dof")
+        for vehicle in ("paper-printed", "paper-corrected") for gains in ("paper-text", "paper-table")]
     for row in summary["claims"]:
         assert set(row["results"]) == set(summary["configurations"])
-    assert all(p["status"] == "diverged" for p in summary["printed_observer"])
-    assert len(list((out / "runs").iterdir())) == 18
+    printed = {p["configuration"]: p["status"] for p in summary["printed_observer"]}
+    assert set(printed.values()) == {"diverged", "unrepresentable"}
+    assert all(v == "unrepresentable" for k, v in printed.items()
+               if k.startswith("mujoco-4dof:paper-printed"))
+    assert len(list((out / "runs").iterdir())) == 36
+    # the matched plant gives the analytic plant's verdicts on every representable configuration
+    for row in summary["claims"]:
+        for vehicle_gains in ("paper-corrected/paper-text", "paper-corrected/paper-table"):
+            a = row["results"][f"analytic:{vehicle_gains}"]
+            b = row["results"][f"mujoco-4dof:{vehicle_gains}"]
+            assert a["verdict"] == b["verdict"], row["id"]
+        assert row["results"]["mujoco-4dof:paper-printed/paper-text"]["verdict"] == "not measured"
     assert "| x reaches 11 m after about 30 s |" in (out / "claims.md").read_text()
     # depth is never held: the heave invariant (PAPER_NOTES) makes every depth claim fail
     depth = [r for r in summary["claims"] if r["id"] in ("s1-z-settling", "s3-z-settling")]
-    assert all(v["verdict"] == "fails" for r in depth for v in r["results"].values())
+    assert all(v["verdict"] in ("fails", "not measured") for r in depth for v in r["results"].values())
+    assert sum(v["verdict"] == "fails" for r in depth for v in r["results"].values()) == 12
 
 
 def test_audit_exit_codes_and_json(tmp_path: Path) -> None:

@@ -10,7 +10,6 @@ import mujoco
 import numpy as np
 
 from auv_mujoco import hydrodynamics as hy
-from auv_mujoco.errors import ConfigError
 from auv_mujoco.mujoco_model import GliderBuild, GliderOptions, build_glider
 from auv_mujoco.params import VehicleParams
 from auv_mujoco.scenarios import Scenario
@@ -21,6 +20,9 @@ class MujocoGliderPlant:
 
     ``options`` is a :class:`GliderOptions`; keyword overrides of its fields (``fluid=``,
     ``bg_m=`` ...) may be given directly. The model's time step is the scenario's physics step.
+    The scenario's ocean current (``Scenario.current_samples()``, world frame, held per physics
+    step) acts through the velocity relative to the water, as on the analytic plant (see
+    :mod:`auv_mujoco.hydrodynamics`).
     """
 
     name = "mujoco"
@@ -29,10 +31,6 @@ class MujocoGliderPlant:
     def __init__(self, vehicle: VehicleParams, scenario: Scenario, *,
                  options: GliderOptions | None = None, **overrides: Any) -> None:
         opts = replace(options or GliderOptions(), **overrides)
-        current = getattr(scenario, "current", None)
-        if current is not None and current.enabled:
-            raise ConfigError(f"{self.name} does not model ocean currents yet (scenario "
-                              f"'{scenario.name}' has current.enabled)")
         self.vehicle = vehicle
         self.scenario = scenario
         self.build: GliderBuild = build_glider(
@@ -48,6 +46,8 @@ class MujocoGliderPlant:
         self._dt = float(self.model.opt.timestep)
         self.x = np.zeros(hy.X_SIZE)
         self._work = np.zeros(64)
+        #: world-frame current [V_x, V_y] (m/s) per physics step (one row: constant)
+        self.current = np.ascontiguousarray(scenario.current_samples(), dtype=np.float64)
         self.reset(np.zeros(4), np.zeros(4))
 
     # --- Plant protocol -------------------------------------------------------------------
@@ -58,6 +58,7 @@ class MujocoGliderPlant:
         mujoco.mj_resetData(self.model, self.data)
         self._set_state(eta0, nu0)
         self.data.time = 0.0
+        hy.set_current(self._row, self.params, self.current[0, 0], self.current[0, 1])
         with hy.passive_forces():
             mujoco.mj_forward(self.model, self.data)
         self.x[:] = 0.0
@@ -67,13 +68,16 @@ class MujocoGliderPlant:
         self.x[hy.X_HEAVE] = 0.0
 
     def advance(self, t: float, tau: np.ndarray, n_steps: int, dt: float) -> None:
-        """``n_steps`` RK4 steps of ``dt`` from ``t`` with ``ctrl = tau`` held (clamped to range)."""
+        """``n_steps`` RK4 steps of ``dt`` from ``t`` with ``ctrl = tau`` held (clamped to range).
+
+        Physics step j takes the current of row ``min(round(t / dt) + j, n - 1)``, held.
+        """
         if dt != self._dt:
             if not (math.isfinite(dt) and dt > 0.0):
                 raise ValueError(f"dt must be positive, got {dt!r}")
             self.model.opt.timestep = dt
             self._dt = float(dt)
-        hy.advance_plant(self._row, self.params, self.x, self._work, tau, t, n_steps, dt)
+        hy.advance_plant(self._row, self.params, self.x, self._work, tau, t, n_steps, dt, self.current)
 
     def eta(self) -> np.ndarray:
         """[x, y, z, psi] of the body origin (m, rad); psi continuous."""
