@@ -87,6 +87,19 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--no-artifacts", action="store_true",
                      help="skip recordings, figures and the report (claims tables only)")
 
+    xval = sub.add_parser("crossval", help="cross-validate the analytic model against the MuJoCo plants",
+                          description="(a) the same prescribed open-loop tau(t) on analytic and "
+                          "mujoco-4dof, (b) the closed loop on both, (c) the same against "
+                          "mujoco-6dof (reported, not asserted), (d) a time-step convergence table. "
+                          "Writes the JSON and figures beside it.")
+    xval.add_argument("--scenario", required=True, metavar="NAME|FILE", help="scenario (name or TOML)")
+    _add_param_options(xval, gains_required=False)
+    xval.add_argument("--controller", default="adaptive-hsmc", choices=CONTROLLER_NAMES,
+                      help="controller of the closed-loop part (default: adaptive-hsmc)")
+    xval.add_argument("--json", type=Path, default=None, metavar="FILE",
+                      help="output JSON (default: runs/crossval/<scenario>__<params>/crossval.json); "
+                      "the figures are written beside it")
+
     report = sub.add_parser("report", help="rebuild the report of a reproduction without simulating",
                             description="Rebuild DIR/report.md and DIR/report.html from the runs, "
                             "metrics and claims saved in DIR by `auv-testbed reproduce`.")
@@ -205,6 +218,42 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_crossval(args: argparse.Namespace) -> int:
+    from auv_mujoco.atomic import write_json
+    from auv_mujoco.crossval import run_crossval, summary, write_crossval_figures
+    from auv_mujoco.metrics import clean_json
+    from auv_mujoco.scenarios import resolve_scenario
+
+    scenario, _ = resolve_scenario(args.scenario)
+    vehicle, _ = P.resolve(P.VehicleParams, args.params)
+    gains, _ = P.resolve(P.HsmcGains, args.gains)
+    observer, _ = P.resolve(P.ObserverParams, args.observer)
+    default = Path("runs") / "crossval" / f"{scenario.name}__{Path(args.params).stem}" / "crossval.json"
+    path = args.json or default
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"cannot write {path}: {exc.strerror or exc}") from None
+    result = run_crossval(scenario, vehicle, gains=gains, observer=observer, controller=args.controller)
+    figures = write_crossval_figures(result, path.parent)
+    data = clean_json(summary(result))
+    write_json(path, data)
+    for part in ("open_loop", "closed_loop"):
+        for plant, entry in data[part].items():
+            worst = max(entry["max_abs"][k] for k in ("x", "y", "z"))
+            print(f"{part:11s} {plant:12s} max position error vs analytic {worst:.3g} m, "
+                  f"yaw {entry['max_abs']['psi']:.3g} rad"
+                  f"{'' if entry.get('asserted') else ' (independent physics: reported)'}")
+    for row in data["convergence"]:
+        print(f"convergence dt = {row['physics_dt_s']:.4f} s: mujoco-4dof vs reference "
+              f"{row['mujoco_vs_reference_pos_m']:.3g} m, "
+              f"vs analytic {row['mujoco_vs_analytic_pos_m']:.3g} m")
+    for plant, reasons in data["unrepresentable"].items():
+        print(f"{plant}: unrepresentable: {'; '.join(reasons)}")
+    print(f"wrote {path} and {', '.join(str(f) for f in figures)}")
+    return 0
+
+
 def _cmd_report(args: argparse.Namespace) -> int:
     from auv_mujoco.report import write_report
 
@@ -224,7 +273,7 @@ def _cmd_view(args: argparse.Namespace) -> int:
 
 
 COMMANDS = {"run": _cmd_run, "audit": _cmd_audit, "reproduce": _cmd_reproduce, "sweep": _cmd_sweep,
-            "report": _cmd_report, "view": _cmd_view}
+            "crossval": _cmd_crossval, "report": _cmd_report, "view": _cmd_view}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

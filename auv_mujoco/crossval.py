@@ -224,8 +224,9 @@ def write_crossval_figures(result: dict[str, Any], out_dir: Path | str) -> list[
             ax_err.set_ylabel(f"|error| {label.split()[1]}")
             ax.grid(True, alpha=0.3)
             ax_err.grid(True, which="both", alpha=0.3)
-        axes[0, 0].legend(fontsize=8)
-        axes[0, 1].legend(fontsize=8)
+        for ax in (axes[0, 0], axes[0, 1]):
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=8)
         axes[-1, 0].set_xlabel("t (s)")
         axes[-1, 1].set_xlabel("t (s)")
         fig.suptitle(f"{result['scenario']}: {part} loop, analytic vs MuJoCo plants")

@@ -179,3 +179,14 @@ def test_audit_exit_codes_and_json(tmp_path: Path) -> None:
     clean = cli("audit", "--params", "paper-corrected", "--scenario", level)
     assert clean.returncode == 0, clean.stdout
     assert "14/14 checks pass" in clean.stdout
+
+
+def test_crossval_reports_unrepresentable_plants_and_writes_json(tmp_path: Path) -> None:
+    path = tmp_path / "xv" / "crossval.json"
+    short = _bad_file(tmp_path, "s.toml", 'base = "paper-s1"\nduration_s = 2.0\n')
+    res = cli("crossval", "--scenario", short, "--params", "paper-printed", "--json", str(path))
+    assert res.returncode == 0, res.stderr
+    data = json.loads(path.read_text())
+    assert set(data["unrepresentable"]) == {"mujoco-4dof", "mujoco-6dof"}
+    assert any("yaw inertia" in r for r in data["unrepresentable"]["mujoco-4dof"])
+    assert (path.parent / "crossval_open_loop.png").stat().st_size > 1000
