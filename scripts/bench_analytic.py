@@ -3,8 +3,9 @@
 Measures, in one process: the compiled closed loop (median of --repeats runs, after one
 warm-up that loads the numba cache), the straightforward numpy implementation
 (auv_mujoco.naive) over --naive-seconds of simulated time, scaled to the scenario's duration
-(its cost per step is constant), and `auv-testbed reproduce` end to end (median of
---reproduce-repeats runs, in a subprocess, as a user runs it).
+(its cost per step is constant), and `auv-testbed reproduce --plants analytic --no-artifacts`
+end to end (median of --reproduce-repeats runs, in a subprocess, as a user runs it). The full
+default reproduction (three plants, all artifacts) is timed by scripts/bench_reproduce.py.
 
     python scripts/bench_analytic.py [--scenario paper-s1] [--repeats 5]
 """
@@ -55,9 +56,11 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
             subprocess.run([sys.executable, "-m", "auv_mujoco.cli", "reproduce", "--out",
-                            str(Path(tmp) / "rep")], check=True, capture_output=True)
+                            str(Path(tmp) / "rep"), "--plants", "analytic", "--no-artifacts"],
+                           check=True, capture_output=True)
             walls.append(time.perf_counter() - t0)
-    print(f"auv-testbed reproduce (18 runs, all cores): median {statistics.median(walls):.1f} s "
+    print("auv-testbed reproduce --plants analytic --no-artifacts (18 runs, all cores): "
+          f"median {statistics.median(walls):.1f} s "
           f"over {args.reproduce_repeats} runs {[round(w, 1) for w in walls]}")
 
 
