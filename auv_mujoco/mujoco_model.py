@@ -18,6 +18,10 @@ actuator ``ctrlrange``       ``+-tau_max``                                      
 ===========================  ==================================================  =========
 
 A parameter set that MuJoCo cannot represent raises :class:`UnrepresentableParams`.
+
+The parameter vector leaves the ocean current (``hy.P_CUR``) at zero, still water; the plants
+write the scenario's current there (and, for ``fluid="mujoco"``, into ``model.opt.wind``) per
+physics step (:func:`auv_mujoco.hydrodynamics.advance_plant`).
 """
 
 from __future__ import annotations
@@ -235,5 +239,6 @@ def build_glider(vehicle: VehicleParams, scene: str, *, options: GliderOptions |
         par[hy.P_DIST:hy.P_DIST + 6] = np.asarray(disturbance, dtype=float).reshape(6)
     par[hy.P_DIST_BODY] = 1.0 if disturbance_body else 0.0
     par[hy.P_ARM:hy.P_ARM + armature.size] = armature
+    par[hy.P_CUR:hy.P_CUR + 2] = 0.0  # still water until a plant sets the step's current
     return GliderBuild(model=model, scene=scene, params=par, added_mass=ma, armature=armature,
                        options=opts)

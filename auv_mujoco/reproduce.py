@@ -102,15 +102,17 @@ def unrepresentable_metrics(reason: str) -> dict[str, Any]:
 
 
 def run_reproduce(out: Path, *, plants: Sequence[str] = PLANTS, workers: int | None = None,
-                  progress: bool = True, artifacts: bool = True) -> dict[str, Any]:
+                  progress: bool = True, artifacts: bool = True,
+                  only: Sequence[Job] | None = None) -> dict[str, Any]:
     """Run the matrix into ``out`` and return the claims summary (also in ``out/claims.json``).
 
     With ``artifacts`` each run also gets its Rerun recording and figures, and the directory
-    gets the overlay figures and ``report.md`` / ``report.html``.
+    gets the overlay figures and ``report.md`` / ``report.html``. ``only`` replaces the
+    matrix by the given jobs (e.g. shortened ones, for tests).
     """
     tmp = prepare_output_dir(out, marker=MARKER)
     try:
-        all_jobs = jobs(plants)
+        all_jobs = list(only) if only is not None else jobs(plants)
         metrics: dict[str, dict[str, Any]] = {}
         wall: dict[str, float] = {}
         audits: dict[str, dict[str, Any]] = {}

@@ -9,7 +9,10 @@ import pytest
 
 os.environ.setdefault("MUJOCO_GL", "disable")
 
+from pathlib import Path  # noqa: E402
+
 from auv_mujoco import params as P  # noqa: E402
+from auv_mujoco import reproduce  # noqa: E402
 from auv_mujoco.runner import RunSpec  # noqa: E402
 from auv_mujoco.scenarios import PAPER_SCENARIOS, Scenario  # noqa: E402
 
@@ -28,3 +31,11 @@ def make_spec(scenario: Scenario, vehicle: str = "paper-corrected", gains: str =
 @pytest.fixture
 def corrected() -> P.VehicleParams:
     return P.PAPER_CORRECTED_VEHICLE
+
+
+def make_mini_reproduce(out: Path, scenarios: tuple[str, ...] = ("paper-s1",),
+                        plants: tuple[str, ...] = ("analytic",), duration_s: float = 5.0) -> dict:
+    """A reproduce output directory of shortened runs (claims.json, audit.json, runs/*)."""
+    jobs = [replace(j, spec=replace(j.spec, scenario=replace(j.spec.scenario, duration_s=duration_s)))
+            for j in reproduce.jobs(plants) if j.spec.scenario.name in scenarios]
+    return reproduce.run_reproduce(out, only=jobs, workers=1, progress=False, artifacts=False)

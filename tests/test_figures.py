@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import inspect
-import json
 from pathlib import Path
 
 import numpy as np
@@ -12,8 +10,9 @@ import pytest
 
 from auv_mujoco import figures as F
 from auv_mujoco import reproduce
-from auv_mujoco.experiment import execute, resolved_config, write_run
+from auv_mujoco.experiment import execute, resolved_config
 from auv_mujoco.trajectory import Trajectory
+from tests.conftest import make_mini_reproduce
 
 SHORT_S = 5.0
 
@@ -21,24 +20,6 @@ SHORT_S = 5.0
 def _short(job: reproduce.Job) -> reproduce.Job:
     sc = dataclasses.replace(job.spec.scenario, duration_s=SHORT_S)
     return dataclasses.replace(job, spec=dataclasses.replace(job.spec, scenario=sc))
-
-
-def make_mini_reproduce(out: Path, scenarios: tuple[str, ...] = ("paper-s1",)) -> dict:
-    """A reproduce output directory with 5-s runs (claims.json, runs/*), as run_reproduce writes."""
-    jobs = [_short(j) for j in reproduce.jobs() if j.spec.scenario.name in scenarios]
-    metrics = {}
-    for job in jobs:
-        directory = out / "runs" / job.run_id
-        directory.mkdir(parents=True)
-        result = execute(job.spec)
-        write_run(directory, result)
-        metrics[job.run_id] = result.metrics
-    # summarise(jobs, metrics[, wall]): the wall-time argument was added while this was written.
-    wall = {k: m.get("wall_time_s", 0.0) for k, m in metrics.items()}
-    n_args = len(inspect.signature(reproduce.summarise).parameters)
-    summary = reproduce.summarise(*((jobs, metrics, wall) if n_args >= 3 else (jobs, metrics)))
-    (out / "claims.json").write_text(json.dumps(summary))
-    return summary
 
 
 @pytest.fixture(scope="module")

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import base64
-import dataclasses
-import inspect
 import json
 import re
 from pathlib import Path
@@ -13,35 +11,12 @@ import numpy as np
 import pytest
 
 from auv_mujoco import report as Rp
-from auv_mujoco import reproduce
 from auv_mujoco.errata import ERRATA
 from auv_mujoco.errors import ConfigError
-from auv_mujoco.experiment import execute, write_run
 from auv_mujoco.trajectory import Trajectory
+from tests.conftest import make_mini_reproduce
 
 SHORT_S = 5.0
-
-
-def make_mini_reproduce(out: Path, scenarios: tuple[str, ...]) -> dict:
-    """A reproduce output directory of 5-s runs (claims.json, runs/*) as run_reproduce writes."""
-    jobs = []
-    for job in reproduce.jobs():
-        if job.spec.scenario.name in scenarios:
-            sc = dataclasses.replace(job.spec.scenario, duration_s=SHORT_S)
-            jobs.append(dataclasses.replace(job, spec=dataclasses.replace(job.spec, scenario=sc)))
-    metrics = {}
-    for job in jobs:
-        directory = out / "runs" / job.run_id
-        directory.mkdir(parents=True)
-        result = execute(job.spec)
-        write_run(directory, result)
-        metrics[job.run_id] = result.metrics
-    # summarise(jobs, metrics[, wall]): the wall-time argument was added while this was written.
-    wall = {k: m.get("wall_time_s", 0.0) for k, m in metrics.items()}
-    n_args = len(inspect.signature(reproduce.summarise).parameters)
-    summary = reproduce.summarise(*((jobs, metrics, wall) if n_args >= 3 else (jobs, metrics)))
-    (out / "claims.json").write_text(json.dumps(summary))
-    return summary
 
 
 @pytest.fixture(scope="module")

@@ -3,8 +3,10 @@
 World slides x, y, z and a yaw hinge (``models/scene_4dof.xml``); MuJoCo supplies the rigid
 body (mass matrix with the centre-of-gravity offset, Coriolis/centripetal bias, integration);
 :mod:`auv_mujoco.hydrodynamics` supplies the paper's added mass (exact), added-mass Coriolis
-and damping D(nu) (eqs. 4-6), buoyancy equal to the weight, and the disturbance. Agreement
-with :class:`~auv_mujoco.plants.analytic.AnalyticPlant` checks both implementations.
+and damping D(nu) (eqs. 4-6), buoyancy equal to the weight, and the disturbance. The ocean
+current acts through the velocity relative to the water, as in the analytic model
+(``model4dof.state_derivative``). Agreement with
+:class:`~auv_mujoco.plants.analytic.AnalyticPlant` checks both implementations.
 """
 
 from __future__ import annotations

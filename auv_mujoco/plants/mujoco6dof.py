@@ -3,7 +3,10 @@
 Free joint (``models/scene_6dof.xml``). Weight from MuJoCo's gravity at the centre of
 gravity, buoyancy at the centre of buoyancy BG above it (restoring roll and pitch moments),
 added mass exact, and either the paper's damping and added-mass Coriolis extended to six
-DOFs (``fluid="paper"``) or MuJoCo's ellipsoid fluid model (``fluid="mujoco"``).
+DOFs (``fluid="paper"``) or MuJoCo's ellipsoid fluid model (``fluid="mujoco"``). The ocean
+current acts on the hydrodynamic terms through the velocity relative to the water
+(``nu_c = R^T [V_x, V_y, 0]``; with ``fluid="mujoco"`` as MuJoCo's ``opt.wind``); buoyancy and
+gravity are unaffected.
 
 The controller sees the 4-DOF projection: eta = [x, y, z, psi] of the body origin (psi the
 ZYX yaw, continuous), nu = [u, v, w, r] its body-frame velocity and body yaw rate. Roll and
