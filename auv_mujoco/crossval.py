@@ -80,7 +80,7 @@ def open_loop(plant_name: str, vehicle: VehicleParams, scenario: Scenario, tau: 
     return out
 
 
-def errors(a: np.ndarray, b: np.ndarray) -> dict[str, dict[str, float]]:
+def errors(a: np.ndarray, b: np.ndarray) -> dict[str, Any]:
     """Per-DOF max and RMS of ``a - b`` (columns as :data:`STATE_NAMES`)."""
     d = a - b
     return {

@@ -118,12 +118,12 @@ def _to_int(typingctx, src):  # type: ignore[no-untyped-def]
 
 @njit(inline="always")
 def _f64(addr: int, n: int) -> np.ndarray:
-    return carray(_to_ptr(addr), n, np.float64)
+    return carray(_to_ptr(addr), n, np.float64)  # type: ignore[call-arg, operator, var-annotated]
 
 
 @njit(inline="always")
 def _i64(addr: int, n: int) -> np.ndarray:
-    return carray(_to_ptr(addr), n, np.int64)
+    return carray(_to_ptr(addr), n, np.int64)  # type: ignore[call-arg, operator, var-annotated]
 
 
 def _time_offset() -> int:
@@ -364,7 +364,7 @@ def _apply(m: object, d: object, row: np.ndarray) -> None:
     force = scr[99:105]
     qh = scr[105:111]
     qacc = scr[111:117]
-    _mj_fullM(m, d, _to_ptr(row[R_SCR]))
+    _mj_fullM(m, d, _to_ptr(row[R_SCR]))  # type: ignore[call-arg, operator, var-annotated]
     _mj_rne(m, d, 0, _to_ptr(row[R_SCR] + 36 * 8))
     _mj_fwdActuation(m, d)
     kind = int(par[P_KIND])
@@ -422,7 +422,7 @@ def _mjcb_passive(m, d):  # type: ignore[no-untyped-def]
 
 #: the callback as a ctypes function pointer, accepted by ``mujoco.set_mjcb_passive``
 PASSIVE_CALLBACK = _mjcb_passive.ctypes
-PASSIVE_CALLBACK_ADDR = int(_mjcb_passive.address)
+PASSIVE_CALLBACK_ADDR = int(_mjcb_passive.address)  # type: ignore[arg-type]
 
 
 # --- Python side: bindings and scoping ------------------------------------------------------
@@ -534,7 +534,7 @@ def step_scoped(row: np.ndarray, n_steps: int, t0: float, dt: float) -> None:
     time = _f64(row[R_TIME], 1)
     for j in range(n_steps):
         time[0] = t0 + j * dt
-        _mj_step(_to_ptr(row[R_M]), _to_ptr(row[R_D]))
+        _mj_step(_to_ptr(row[R_M]), _to_ptr(row[R_D]))  # type: ignore[call-arg, operator, var-annotated]
     hook[0] = old
 
 
@@ -640,7 +640,7 @@ def advance_plant(row: np.ndarray, par: np.ndarray, x: np.ndarray, work: np.ndar
     hook = _i64(_MJCB_PASSIVE_ADDR, 1)
     old = hook[0]
     hook[0] = PASSIVE_CALLBACK_ADDR
-    m = _to_ptr(row[R_M])
+    m = _to_ptr(row[R_M])  # type: ignore[call-arg, operator, var-annotated]
     d = _to_ptr(row[R_D])
     first = round(t0 / dt)
     last = current.shape[0] - 1

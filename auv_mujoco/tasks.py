@@ -165,6 +165,9 @@ def load(scenario: Scenario | str, plant: str = "mujoco-4dof", *,
         scenario, _ = resolve_scenario(scenario)
     if plant not in SCENES:
         raise ConfigError(f"unknown task plant '{plant}': expected one of {', '.join(SCENES)}")
+    if scenario.current.enabled:
+        raise ConfigError(f"scenario {scenario.name}: the dm-control task does not model an ocean "
+                          "current yet; use the plants through `auv-testbed run` instead")
     opts = replace(options or GliderOptions(), **option_overrides)
     build = build_glider(vehicle, SCENES[plant], options=opts, timestep=scenario.physics_dt_s,
                          disturbance=scenario.disturbance_table(),

@@ -101,3 +101,15 @@ def test_same_seed_same_episode():
 def test_unrepresentable_vehicle_raises():
     with pytest.raises(UnrepresentableParams):
         tasks.load("paper-s1", vehicle=PAPER_PRINTED_VEHICLE)
+
+
+def test_task_refuses_a_current_it_does_not_model() -> None:
+    from dataclasses import replace as _replace
+
+    from auv_mujoco.errors import ConfigError
+    from auv_mujoco.scenarios import PAPER_SCENARIOS, Current
+    from auv_mujoco.tasks import load
+
+    sc = _replace(PAPER_SCENARIOS["paper-s1"], current=Current(velocity_m_s=(0.2, 0.0)))
+    with pytest.raises(ConfigError, match="does not model an ocean current"):
+        load(sc)
