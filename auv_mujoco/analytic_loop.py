@@ -48,6 +48,41 @@ def check_state(x: np.ndarray, limits: np.ndarray) -> int:
 
 
 @njit(cache=True)
+def hsmc_sample(k: int, t: float, x: np.ndarray, limits: np.ndarray, ref: np.ndarray, model: ModelArrays,
+                f2_printed: bool, ca: HsmcArrays, oa: ObserverArrays, ost: ObserverState,
+                use_observer: bool, dt_c: float, work: np.ndarray, f1: np.ndarray, f2: np.ndarray,
+                tau: np.ndarray, diag: np.ndarray, eta_d: np.ndarray, eta_d_dot: np.ndarray,
+                out_x: np.ndarray, out_tau: np.ndarray, out_diag: np.ndarray, out_ref: np.ndarray) -> int:
+    """One control sample of the HSMC family, shared by the compiled loops of every plant.
+
+    Checks the measured state ``x`` (``[eta, nu, ...]``), evaluates the reference, the nominal
+    model and the law (with the observer when ``use_observer``), checks tau and the weights, and
+    records sample k. Returns a divergence code (``OK`` when the sample was recorded).
+    """
+    code = check_state(x, limits)
+    if code != OK:
+        return code
+    reference_at(ref, t, eta_d, eta_d_dot)
+    eta = x[0:4]
+    nu = x[4:8]
+    nominal_f(model, nu, f2_printed, work, f1, f2)
+    if use_observer:
+        adaptive_hsmc_step(ca, oa, ost, dt_c, eta, nu, eta_d, eta_d_dot, f1, tau, diag)
+    else:
+        hsmc_law(ca, eta, nu, eta_d, eta_d_dot, f1, f2, tau, diag)
+    if not (np.isfinite(tau[0]) and np.isfinite(tau[1])):
+        return NON_FINITE_TAU
+    if use_observer and not diag[6] <= limits[2]:
+        return WEIGHT_BOUND
+    out_x[k, :] = x
+    out_tau[k, :] = tau
+    out_diag[k, :] = diag
+    out_ref[k, 0:4] = eta_d
+    out_ref[k, 4:8] = eta_d_dot
+    return OK
+
+
+@njit(cache=True)
 def simulate_hsmc_analytic(model: ModelArrays, f2_printed: bool, ca: HsmcArrays, oa: ObserverArrays,
                            ost: ObserverState, use_observer: bool, ref: np.ndarray, dist: np.ndarray,
                            dist_body: bool, current: np.ndarray, x: np.ndarray, dt_c: float, n_sub: int,
@@ -73,26 +108,10 @@ def simulate_hsmc_analytic(model: ModelArrays, f2_printed: bool, ca: HsmcArrays,
     h = dt_c / n_sub
     for k in range(n_steps + 1):
         t = k * dt_c
-        code = check_state(x, limits)
+        code = hsmc_sample(k, t, x, limits, ref, model, f2_printed, ca, oa, ost, use_observer, dt_c,
+                           work, f1, f2, tau, diag, eta_d, eta_d_dot, out_x, out_tau, out_diag, out_ref)
         if code != OK:
             return k, code
-        reference_at(ref, t, eta_d, eta_d_dot)
-        eta = x[0:4]
-        nu = x[4:8]
-        nominal_f(model, nu, f2_printed, work, f1, f2)
-        if use_observer:
-            adaptive_hsmc_step(ca, oa, ost, dt_c, eta, nu, eta_d, eta_d_dot, f1, tau, diag)
-        else:
-            hsmc_law(ca, eta, nu, eta_d, eta_d_dot, f1, f2, tau, diag)
-        if not (np.isfinite(tau[0]) and np.isfinite(tau[1])):
-            return k, NON_FINITE_TAU
-        if use_observer and not diag[6] <= limits[2]:
-            return k, WEIGHT_BOUND
-        out_x[k, :] = x
-        out_tau[k, :] = tau
-        out_diag[k, :] = diag
-        out_ref[k, 0:4] = eta_d
-        out_ref[k, 4:8] = eta_d_dot
         dx, dy = disturbance_force(dist, dist_body, t, x[3])
         out_dist[k, 0] = dx
         out_dist[k, 1] = dy

@@ -14,11 +14,10 @@ import numpy as np
 from numba import njit
 
 from auv_mujoco import hydrodynamics as hy
-from auv_mujoco.analytic_loop import NON_FINITE_TAU, OK, WEIGHT_BOUND, check_state
-from auv_mujoco.model4dof import ModelArrays, nominal_f
-from auv_mujoco.signals import reference_at
-from controllers.hsmc import HsmcArrays, hsmc_law
-from controllers.nn_observer import ObserverArrays, ObserverState, adaptive_hsmc_step
+from auv_mujoco.analytic_loop import OK, hsmc_sample
+from auv_mujoco.model4dof import ModelArrays
+from controllers.hsmc import HsmcArrays
+from controllers.nn_observer import ObserverArrays, ObserverState
 
 
 @njit  # not cached: advance_plant bakes process addresses
@@ -48,26 +47,10 @@ def simulate_hsmc_mujoco(row: np.ndarray, par: np.ndarray, x: np.ndarray, work: 
     qpos = hy._f64(row[hy.R_QPOS], 7 if kind == hy.KIND6 else 4)
     for k in range(n_steps + 1):
         t = k * dt_c
-        code = check_state(x, limits)
+        code = hsmc_sample(k, t, x, limits, ref, nominal, f2_printed, ca, oa, ost, use_observer, dt_c,
+                           nwork, f1, f2, tau, diag, eta_d, eta_d_dot, out_x, out_tau, out_diag, out_ref)
         if code != OK:
             return k, code
-        reference_at(ref, t, eta_d, eta_d_dot)
-        eta = x[0:4]
-        nu = x[4:8]
-        nominal_f(nominal, nu, f2_printed, nwork, f1, f2)
-        if use_observer:
-            adaptive_hsmc_step(ca, oa, ost, dt_c, eta, nu, eta_d, eta_d_dot, f1, tau, diag)
-        else:
-            hsmc_law(ca, eta, nu, eta_d, eta_d_dot, f1, f2, tau, diag)
-        if not (np.isfinite(tau[0]) and np.isfinite(tau[1])):
-            return k, NON_FINITE_TAU
-        if use_observer and not diag[6] <= limits[2]:
-            return k, WEIGHT_BOUND
-        out_x[k, :] = x
-        out_tau[k, :] = tau
-        out_diag[k, :] = diag
-        out_ref[k, 0:4] = eta_d
-        out_ref[k, 4:8] = eta_d_dot
         dx, dy = hy.plant_disturbance(kind, par, qpos, t)
         out_dist[k, 0] = dx
         out_dist[k, 1] = dy
