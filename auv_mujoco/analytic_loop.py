@@ -70,16 +70,7 @@ def hsmc_sample(k: int, t: float, x: np.ndarray, limits: np.ndarray, ref: np.nda
         adaptive_hsmc_step(ca, oa, ost, dt_c, eta, nu, eta_d, eta_d_dot, f1, tau, diag)
     else:
         hsmc_law(ca, eta, nu, eta_d, eta_d_dot, f1, f2, tau, diag)
-    if not (np.isfinite(tau[0]) and np.isfinite(tau[1])):
-        return NON_FINITE_TAU
-    if use_observer and not diag[6] <= limits[2]:
-        return WEIGHT_BOUND
-    out_x[k, :] = x
-    out_tau[k, :] = tau
-    out_diag[k, :] = diag
-    out_ref[k, 0:4] = eta_d
-    out_ref[k, 4:8] = eta_d_dot
-    return OK
+    return record_step(k, x, tau, diag, eta_d, eta_d_dot, limits, out_x, out_tau, out_diag, out_ref)
 
 
 @njit(cache=True)
