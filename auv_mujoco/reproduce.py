@@ -184,15 +184,28 @@ def _fmt(value: float | None) -> str:
     return f"{value:.3g}"
 
 
+def _measured(value: float | None, unit: str) -> str:
+    if value is None:
+        return "never settles" if unit == "s" else "undefined"
+    return f"{_fmt(value)} {unit}"
+
+
 _MARK = {C.HOLDS: "holds", C.FAILS: "**fails**", C.NOT_MEASURED: "not measured"}
 
 
 def claims_markdown(summary: dict[str, Any]) -> str:
     """The claims table as markdown: one table per scenario, one column per configuration."""
-    labels = summary["configurations"]
+    unrepresentable = [label for label in summary["configurations"]
+                       if all(str(r.get("note") or "").startswith("unrepresentable")
+                              for row in summary["claims"] for lab, r in row["results"].items()
+                              if lab == label)]
+    labels = [label for label in summary["configurations"] if label not in unrepresentable]
     lines = ["# Claims of Vu et al. 2021, Sec. 4, against measurement", "",
              "Each cell: measured value, verdict. Rules: docs/metrics.md. "
              "Rerun: `auv-testbed reproduce`.", ""]
+    if unrepresentable:
+        lines += ["Not simulated, because the plant cannot represent the vehicle (reasons in the "
+                  "printed-observer table below): " + ", ".join(unrepresentable) + ".", ""]
     for scenario in PAPER_SCENARIOS:
         lines += [f"## {scenario}", "",
                   "| claim | paper | " + " | ".join(labels) + " |",
@@ -208,7 +221,7 @@ def claims_markdown(summary: dict[str, Any]) -> str:
                 elif r["verdict"] == C.NOT_MEASURED:
                     cells.append(f"not measured ({str(r['note']).split(':', 1)[0]})")
                 else:
-                    cells.append(f"{_fmt(r['measured'])} {row['unit']}: {_MARK[r['verdict']]}")
+                    cells.append(f"{_measured(r['measured'], row['unit'])}: {_MARK[r['verdict']]}")
             lines.append(f"| {row['text']} | {row['claimed']} | " + " | ".join(cells) + " |")
         lines.append("")
     lines += ["## The printed observer (A_c = [[4, 2], [1, 3]], E-AC)", "",
