@@ -78,6 +78,8 @@ class CampaignSpec:
     vehicle: P.VehicleParams
     gains: P.HsmcGains
     observer: P.ObserverParams
+    pid_gains: P.PidGains
+    smc_gains: P.SmcGains
     controllers: tuple[str, ...]
     plants: tuple[str, ...]
     draws: int
@@ -179,6 +181,7 @@ class CampaignSpec:
             raise ConfigError(f"{self.source}: draw {task.draw} gives invalid parameters: {exc}") from None
         return RunSpec(scenario=sc, vehicle=vehicle, gains=gains, observer=self.observer,
                        controller=task.controller, plant=task.plant, nominal_vehicle=self.vehicle,
+                       pid_gains=self.pid_gains, smc_gains=self.smc_gains,
                        sources={"campaign": self.source, "task": task.key})
 
 
@@ -186,7 +189,8 @@ def _scale_axis(axis: DisturbanceAxis, amp: float, freq: float) -> DisturbanceAx
     return replace(axis, amplitude_n=axis.amplitude_n * amp, omega_rad_s=axis.omega_rad_s * freq)
 
 
-_TOP = {"name", "scenario", "params", "gains", "observer", "controllers", "plants", "draws", "seed",
+_TOP = {"name", "scenario", "params", "gains", "observer", "pid_gains", "smc_gains", "controllers",
+        "plants", "draws", "seed",
         "duration_s", "parameters", "disturbance", "current", "initial", "grid", "criteria"}
 
 
@@ -221,6 +225,8 @@ def campaign_from_mapping(raw: dict[str, Any], where: str) -> CampaignSpec:
     vehicle, _ = P.resolve(P.VehicleParams, str(raw.get("params", "paper-corrected")))
     gains, _ = P.resolve(P.HsmcGains, str(raw.get("gains", "paper-text")))
     observer, _ = P.resolve(P.ObserverParams, str(raw.get("observer", P.DEFAULT_OBSERVER)))
+    pid, _ = P.resolve(P.PidGains, str(raw.get("pid_gains", "baseline-pid")))
+    smc, _ = P.resolve(P.SmcGains, str(raw.get("smc_gains", "baseline-smc")))
     controllers = tuple(_str_list(raw, "controllers", ["adaptive-hsmc"], where))
     for c in controllers:
         if c not in CONTROLLERS:
@@ -240,7 +246,8 @@ def campaign_from_mapping(raw: dict[str, Any], where: str) -> CampaignSpec:
     criteria = _criteria(raw.get("criteria", {}), where)
     scenario = _apply_fixed_current(raw.get("current", {}), scenario, where)
     return CampaignSpec(name=str(raw.get("name", Path(where).stem)), source=where, scenario=scenario,
-                        vehicle=vehicle, gains=gains, observer=observer, controllers=controllers,
+                        vehicle=vehicle, gains=gains, observer=observer, pid_gains=pid,
+                        smc_gains=smc, controllers=controllers,
                         plants=plants, draws=draws, seed=seed, uncertain=uncertain, grid=grid,
                         criteria=criteria, raw=raw)
 

@@ -59,7 +59,12 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--controller", required=True, choices=CONTROLLER_NAMES,
                      help="adaptive-hsmc (NN estimate of f2), ideal-hsmc (the model's f2), or the "
                      "baselines pid (body-frame PID) and smc (conventional sliding mode)")
-    run.add_argument("--plant", default="analytic", help="plant to simulate (default: analytic)")
+    run.add_argument("--plant", default="analytic",
+                     help="analytic (default), mujoco-4dof (matched) or mujoco-6dof (independent)")
+    run.add_argument("--pid-gains", default="baseline-pid", metavar="NAME|FILE",
+                     help="gains of --controller pid (default: baseline-pid)")
+    run.add_argument("--smc-gains", default="baseline-smc", metavar="NAME|FILE",
+                     help="gains of --controller smc (default: baseline-smc)")
     run.add_argument("--out", required=True, type=Path, metavar="DIR", help="output directory")
     run.add_argument("--record", type=Path, default=None, metavar="FILE.rrd",
                      help="also write a Rerun recording (open it with `auv-testbed view FILE.rrd`)")
@@ -153,11 +158,16 @@ def _cmd_run(args: argparse.Namespace) -> int:
     vehicle, v_src = P.resolve(P.VehicleParams, args.params)
     gains, g_src = P.resolve(P.HsmcGains, args.gains)
     observer, o_src = P.resolve(P.ObserverParams, args.observer)
+    pid, pid_src = P.resolve(P.PidGains, args.pid_gains)
+    smc, smc_src = P.resolve(P.SmcGains, args.smc_gains)
     if args.plant not in PLANT_FACTORIES:
         raise ConfigError(f"unknown plant '{args.plant}': expected one of {', '.join(PLANT_FACTORIES)}")
+    sources = {"scenario": sc_src, "vehicle": v_src, "gains": g_src, "observer": o_src}
+    sources.update({"pid_gains": pid_src} if args.controller == "pid" else {})
+    sources.update({"smc_gains": smc_src} if args.controller == "smc" else {})
     spec = RunSpec(scenario=scenario, vehicle=vehicle, gains=gains, observer=observer,
-                   controller=args.controller, plant=args.plant,
-                   sources={"scenario": sc_src, "vehicle": v_src, "gains": g_src, "observer": o_src})
+                   controller=args.controller, plant=args.plant, pid_gains=pid, smc_gains=smc,
+                   sources=sources)
     tmp = prepare_output_dir(args.out)
     record_tmp = None
     if args.record is not None:

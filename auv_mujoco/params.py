@@ -286,8 +286,10 @@ OBSERVER_PRESETS: dict[str, ObserverParams] = {
     "paper-corrected": PAPER_CORRECTED_OBSERVER,
 }
 DEFAULT_OBSERVER = "paper-corrected"  # E-AC: the printed A_c diverges within seconds
+PID_PRESETS: dict[str, PidGains] = {"baseline-pid": BASELINE_PID}
+SMC_PRESETS: dict[str, SmcGains] = {"baseline-smc": BASELINE_SMC}
 
-T = TypeVar("T", VehicleParams, HsmcGains, ObserverParams)
+T = TypeVar("T", VehicleParams, HsmcGains, ObserverParams, PidGains, SmcGains)
 
 
 def resolve(kind: type[T], name_or_path: str) -> tuple[T, str]:
@@ -370,11 +372,13 @@ def _tuplify(value: Any) -> Any:
 
 def _presets_for(kind: type[Any]) -> dict[str, Any]:
     presets: dict[type[Any], dict[str, Any]] = {
-        VehicleParams: VEHICLE_PRESETS, HsmcGains: GAIN_PRESETS, ObserverParams: OBSERVER_PRESETS}
+        VehicleParams: VEHICLE_PRESETS, HsmcGains: GAIN_PRESETS, ObserverParams: OBSERVER_PRESETS,
+        PidGains: PID_PRESETS, SmcGains: SMC_PRESETS}
     return presets[kind]
 
 
 def _label(kind: type[Any]) -> str:
-    return {VehicleParams: "vehicle parameter set", HsmcGains: "gain set", ObserverParams: "observer set"}[
-        kind
-    ]
+    labels: dict[type[Any], str] = {
+        VehicleParams: "vehicle parameter set", HsmcGains: "gain set", ObserverParams: "observer set",
+        PidGains: "PID gain set", SmcGains: "SMC gain set"}
+    return labels[kind]

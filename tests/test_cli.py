@@ -190,3 +190,21 @@ def test_crossval_reports_unrepresentable_plants_and_writes_json(tmp_path: Path)
     assert set(data["unrepresentable"]) == {"mujoco-4dof", "mujoco-6dof"}
     assert any("yaw inertia" in r for r in data["unrepresentable"]["mujoco-4dof"])
     assert (path.parent / "crossval_open_loop.png").stat().st_size > 1000
+
+
+def test_pid_gains_from_a_file_change_the_run(tmp_path: Path) -> None:
+    gains = _bad_file(tmp_path, "pid.toml", 'base = "baseline-pid"\nkp = [50.0, 50.0]\n')
+    sc = _short_scenario(tmp_path)
+    outs = {}
+    for name, extra in (("default", []), ("file", ["--pid-gains", gains])):
+        out = tmp_path / name
+        res = cli("run", "--scenario", str(sc), "--params", "paper-corrected", "--gains", "paper-text",
+                  "--controller", "pid", "--out", str(out), *extra)
+        assert res.returncode == 0, res.stderr
+        outs[name] = json.loads((out / "config.json").read_text())
+    assert outs["default"]["pid_gains"]["kp"] == [5.0, 5.0]
+    assert outs["file"]["pid_gains"]["kp"] == [50.0, 50.0]
+    assert outs["file"]["sources"]["pid_gains"] == f"file:{gains}"
+    bad = cli("run", "--scenario", str(sc), "--params", "paper-corrected", "--gains", "paper-text",
+              "--controller", "pid", "--out", str(tmp_path / "bad"), "--pid-gains", "fast-pid")
+    _assert_one_line_error(bad, "unknown PID gain set 'fast-pid'")
