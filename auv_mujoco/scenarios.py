@@ -212,6 +212,10 @@ def _check_scenario(s: Scenario) -> None:
     for key, value in asdict(s.limits).items():
         if not _finite(value) or value <= 0.0:
             raise ValueError(f"limits.{key} must be a positive finite number, got {value!r}")
+    lim = s.limits
+    if max(abs(x) for x in s.eta0[:3]) > lim.position_m or max(abs(x) for x in s.nu0) > lim.velocity:
+        raise ValueError("the initial state (initial.eta, initial.nu) lies outside limits.position_m / "
+                         "limits.velocity")
     # time-step relations (raise ValueError when they do not divide)
     _ratio(s.control_dt_s, s.physics_dt_s, "control_dt_s", "physics_dt_s")
     _ratio(s.duration_s, s.control_dt_s, "duration_s", "control_dt_s")

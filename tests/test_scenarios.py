@@ -55,6 +55,7 @@ def test_user_scenario_file(tmp_path: Path) -> None:
         ("speed = 3\n", "unknown scenario field 'speed'"),
         ("seed = -4\n", "seed must be a non-negative integer"),
         ("[limits]\nposition_m = 0.0\n", "limits.position_m must be a positive"),
+        ("[initial]\neta = [20.0, 0.0, 0.0, 0.0]\n[limits]\nposition_m = 10.0\n", "outside limits"),
         ("duration_s = \n", "malformed TOML"),
     ],
 )
