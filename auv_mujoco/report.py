@@ -199,6 +199,13 @@ class Saved:
     configs: dict[str, dict[str, Any]]
     audit: dict[str, Any] | None
     _runs: dict[str, F.RunData] = field(default_factory=dict)
+    #: The directory's name as the user knows it (reproduce writes under a temporary name).
+    shown_as: Path | None = None
+
+    @property
+    def name(self) -> Path:
+        """The output directory as shown in the report's text and commands."""
+        return self.shown_as or self.out_dir
 
     def run(self, run_id: str) -> F.RunData:
         """The run's trajectory and config (read once)."""
@@ -275,7 +282,7 @@ def provenance_section(doc: Document, saved: Saved) -> None:
     versions = ", ".join(f"{k} {v}" for k, v in (s.get("versions") or {}).items() if v)
     doc.add(Heading(1, "Reproduction report: Vu et al. 2021, adaptive hierarchical sliding-mode "
                        "control"),
-            Para(f"Rebuilt from `{saved.out_dir}` by `auv-testbed report` without simulating: "
+            Para(f"Rebuilt from `{saved.name}` by `auv-testbed report` without simulating: "
                  f"{len(s['runs'])} runs, {len(s['configurations'])} configurations. "
                  f"**{held} of {total} claim checks hold.**"),
             Para(f"Git revision `{s.get('git_revision') or 'unknown'}`; {versions}."))
@@ -606,7 +613,7 @@ def _matches_preset(axis: str, name: str, config: dict[str, Any]) -> bool:
 
 def commands_section(doc: Document, saved: Saved) -> None:
     """The exact commands that rerun the reproduction, rebuild this report, rerun each run."""
-    out = shlex.quote(str(saved.out_dir))
+    out = shlex.quote(str(saved.name))
     plants = list(dict.fromkeys(c.get("plant", "analytic") for c in saved.configs.values()))
     plant_arg = "" if plants == ["analytic"] else " --plants " + " ".join(plants)
     lines, notes = [], []
@@ -640,14 +647,16 @@ def build_document(saved: Saved, fig_dir: Path) -> Document:
     return doc
 
 
-def write_report(out_dir: Path) -> Path:
+def write_report(out_dir: Path, *, shown_as: Path | None = None) -> Path:
     """(Re)build ``out_dir/report.md`` and ``out_dir/report.html`` from the saved files.
 
-    Simulates nothing. Returns the path of ``report.md``. Raises :class:`ConfigError` when
-    ``out_dir`` is not a reproduction output (no ``claims.json``, a run without config).
+    Simulates nothing. Returns the path of ``report.md``. ``shown_as`` is the directory's name
+    in the report's text (when ``out_dir`` is a temporary name). Raises :class:`ConfigError`
+    when ``out_dir`` is not a reproduction output (no ``claims.json``, a run without config).
     """
     out_dir = Path(out_dir)
     saved = load_saved(out_dir)
+    saved.shown_as = shown_as
     doc = build_document(saved, out_dir / FIGURE_DIR)
     md_path, html_path = out_dir / "report.md", out_dir / "report.html"
     with atomic_path(md_path) as tmp:

@@ -135,7 +135,7 @@ def run_reproduce(out: Path, *, plants: Sequence[str] = PLANTS, workers: int | N
             from auv_mujoco.report import write_report
 
             reproduce_figures(tmp / "figures", summary, tmp / "runs")
-            write_report(tmp)
+            write_report(tmp, shown_as=out)
         commit_output_dir(tmp, out)
     except BaseException:
         discard_output_dir(tmp)
