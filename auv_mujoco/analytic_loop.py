@@ -24,7 +24,7 @@ from controllers.nn_observer import ObserverArrays, ObserverState, adaptive_hsmc
 OK, NON_FINITE_STATE, POSITION_BOUND, VELOCITY_BOUND, WEIGHT_BOUND, NON_FINITE_TAU = range(6)
 CAUSES = (
     "",
-    "state became non-finite",
+    "state became non-finite (on a MuJoCo plant also: MuJoCo reset it after a bad-state warning)",
     "position left the bound limits.position_m",
     "velocity left the bound limits.velocity",
     "observer weight norm left the bound limits.weight_norm",

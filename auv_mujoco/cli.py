@@ -69,6 +69,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--record", type=Path, default=None, metavar="FILE.rrd",
                      help="also write a Rerun recording (open it with `auv-testbed view FILE.rrd`)")
     run.add_argument("--figures", action="store_true", help="also write figures to DIR/figures")
+    run.add_argument("--via-dm-control", action="store_true",
+                     help="drive a MuJoCo plant through the dm-control task (same result, slower)")
 
     audit = sub.add_parser("audit", help="check a parameter set for the model's structural properties",
                            description="Generic checks of the model and controller for any "
@@ -177,7 +179,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
             raise ConfigError(f"cannot write recording {args.record}: no such directory")
         record_tmp = tmp / "recording.rrd"
     try:
-        result = execute(spec)
+        if args.via_dm_control and not args.plant.startswith("mujoco"):
+            raise ConfigError(f"--via-dm-control needs a MuJoCo plant, not '{args.plant}'")
+        result = execute(spec, via_dm_control=args.via_dm_control)
         write_run(tmp, result, recording=record_tmp, figures=args.figures)
         if record_tmp is not None:
             os.replace(record_tmp, args.record)

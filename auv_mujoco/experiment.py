@@ -31,10 +31,10 @@ class RunResult:
     wall_s: float
 
 
-def execute(spec: RunSpec) -> RunResult:
-    """Simulate ``spec`` and compute its metrics."""
+def execute(spec: RunSpec, *, via_dm_control: bool = False) -> RunResult:
+    """Simulate ``spec`` (through the dm-control task if asked) and compute its metrics."""
     start = time.perf_counter()
-    trajectory = run(spec)
+    trajectory = run(spec, via_dm_control=via_dm_control)
     wall = time.perf_counter() - start
     constant = tuple(r.is_constant for r in spec.scenario.reference)
     metrics = compute_metrics(trajectory, constant)

@@ -651,6 +651,12 @@ def advance_plant(row: np.ndarray, par: np.ndarray, x: np.ndarray, work: np.ndar
         set_current(row, par, current[k, 0], current[k, 1])
         rate0 = relative_heave_work_rate(par, rot, x)
         _mj_step(m, d)
+        if not time[0] > t0 + j * dt:
+            # mj_step resets mjData (time = 0) after a bad qpos/qvel/qacc warning: the state is
+            # no longer the vehicle's. Mark it non-finite so that the runner stops as diverged.
+            for i in range(x.shape[0]):
+                x[i] = np.nan
+            break
         project_state(kind, qpos, qvel, rot, tmat, nu6, x)
         x[X_HEAVE] += 0.5 * dt * (rate0 + relative_heave_work_rate(par, rot, x))
     hook[0] = old

@@ -100,8 +100,19 @@ def nominal_model(spec: RunSpec) -> PaperNominalModel:
         raise ConfigError(f"nominal model is singular (M, M22 or Mbar): {exc}") from None
 
 
-def run(spec: RunSpec, *, stepwise: bool = False) -> Trajectory:
-    """Simulate ``spec``; ``stepwise`` forces the generic path even where a fast one exists."""
+def run(spec: RunSpec, *, stepwise: bool = False, via_dm_control: bool = False) -> Trajectory:
+    """Simulate ``spec``.
+
+    ``stepwise`` forces the generic Python loop even where a compiled one exists;
+    ``via_dm_control`` drives a MuJoCo plant through the dm-control task
+    (:func:`auv_mujoco.tasks.run_closed_loop`). All paths give the same trajectory bit for bit
+    (``tests/test_runner.py``, ``tests/test_mujoco_loop.py``, ``tests/test_tasks.py``).
+    """
+    if via_dm_control:
+        from auv_mujoco.tasks import run_closed_loop
+
+        result: Trajectory = run_closed_loop(spec)
+        return result
     if spec.controller not in CONTROLLERS:
         raise ConfigError(
             f"unknown controller '{spec.controller}': expected one of {', '.join(CONTROLLERS)}"

@@ -19,6 +19,18 @@ reward          [0, 1]                  mean over x, y, z, psi of a Gaussian tol
 The control step is the scenario's ``control_dt_s``, the physics step its ``physics_dt_s``,
 an episode lasts ``duration_s``. The hydrodynamic callback is installed around every
 ``Physics.step`` and ``Physics.forward`` only (:func:`auv_mujoco.hydrodynamics.passive_forces`).
+
+The physics is stepped exactly as the MuJoCo plants step it (``MujocoGliderPlant.advance``,
+:func:`auv_mujoco.hydrodynamics.advance_plant`): physics step ``i`` (counted from reset) of
+control step ``k = i // n_sub`` starts at ``mjData.time = k dt_c + (i % n_sub) h`` with
+``h = dt_c / n_sub``, takes the scenario's ocean current of row ``min(i, n - 1)`` of
+``Scenario.current_samples()`` (held over the step; also ``model.opt.wind`` for
+``fluid="mujoco"``), and after it the plant's state projection (psi continuous) and heave-work
+integral are advanced (:meth:`GliderPhysics.plant_state`). So one ``env.step(tau)`` is one
+``plant.advance(k dt_c, tau, n_sub, h)``, bit for bit.
+
+:func:`run_closed_loop` is the closed-loop runner driven through this environment: the same
+:class:`~auv_mujoco.trajectory.Trajectory` as ``runner.run(spec, stepwise=True)``.
 """
 
 from __future__ import annotations
@@ -34,53 +46,175 @@ from dm_control.mujoco.wrapper import core as dm_core
 from dm_control.rl import control
 from dm_control.suite import base
 from dm_control.utils import rewards
+from numba import njit
 
+from auv_mujoco import analytic_loop as fast
 from auv_mujoco import hydrodynamics as hy
+from auv_mujoco import runner
 from auv_mujoco.errors import ConfigError
+from auv_mujoco.model4dof import STATE_SIZE
 from auv_mujoco.mujoco_model import GliderOptions, build_glider
 from auv_mujoco.params import PAPER_CORRECTED_VEHICLE, VehicleParams
 from auv_mujoco.scenarios import Scenario, resolve_scenario
 from auv_mujoco.signals import reference_at
+from auv_mujoco.trajectory import Trajectory
 
 SCENES = {"mujoco-4dof": "4dof", "mujoco-6dof": "6dof"}
 MARGINS = np.array([1.0, 1.0, 1.0, 0.5])  # m, m, m, rad
 
 
+@njit(cache=True)
+def _begin_physics_step(row: np.ndarray, par: np.ndarray, qpos: np.ndarray, x: np.ndarray,
+                        rot: np.ndarray, current: np.ndarray, i: int) -> float:
+    """Set physics step ``i``'s current; the heave-work rate at its start (as ``advance_plant``)."""
+    k = min(i, current.shape[0] - 1)
+    hy.set_current(row, par, current[k, 0], current[k, 1])
+    hy.pose_rotation(int(par[hy.P_KIND]), qpos, rot)
+    return hy.relative_heave_work_rate(par, rot, x)
+
+
+@njit(cache=True)
+def _end_physics_step(par: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, rot: np.ndarray,
+                      tmat: np.ndarray, nu6: np.ndarray, x: np.ndarray, rate0: float,
+                      dt: float) -> None:
+    """Project the new state into ``x`` and advance the heave work (as ``advance_plant``)."""
+    hy.project_state(int(par[hy.P_KIND]), qpos, qvel, rot, tmat, nu6, x)
+    x[hy.X_HEAVE] += 0.5 * dt * (rate0 + hy.relative_heave_work_rate(par, rot, x))
+
+
 class GliderPhysics(dm_mujoco.Physics):
-    """Physics of the glider with named quantities; steps with the hydrodynamic callback."""
+    """Physics of the glider with named quantities; steps with the hydrodynamic callback.
+
+    Steps as the MuJoCo plants do (module doc): clock, ocean current per physics step, and
+    the plant's state projection with psi continuous (:meth:`plant_state`).
+    """
 
     _binding: hy.HydroBinding | None = None
     _x: np.ndarray
 
-    def bind(self, params: np.ndarray) -> None:
-        """Register this physics' data with the compiled callback."""
+    def bind(self, params: np.ndarray, current: np.ndarray | None = None,
+             control_dt: float | None = None, n_sub: int = 1) -> None:
+        """Register this physics' data with the compiled callback.
+
+        ``current`` is ``Scenario.current_samples()`` (world-frame [V_x, V_y] per physics step;
+        None: still water). ``control_dt`` / ``n_sub`` fix the clock: physics step ``i`` starts
+        at ``(i // n_sub) control_dt + (i % n_sub) h``, ``h = control_dt / n_sub`` (default:
+        the model's time step, one step per control step).
+        """
         self._binding = hy.HydroBinding(self.model.ptr, self.data.ptr, params)
         self._kind = int(params[hy.P_KIND])
         self._x = np.zeros(hy.X_SIZE)
         self._work = np.zeros(64)
+        if current is None:
+            current = np.zeros((1, 2))
+        self._current = np.ascontiguousarray(current, dtype=np.float64)
+        if self._current.ndim != 2 or self._current.shape[0] < 1 or self._current.shape[1] != 2:
+            raise ValueError(f"current must have shape (n, 2), got {self._current.shape}")
+        if control_dt is None:
+            control_dt = float(self.model.opt.timestep) * n_sub
+        if not (math.isfinite(control_dt) and control_dt > 0.0) or n_sub < 1:
+            raise ValueError(f"need control_dt > 0 and n_sub >= 1, got {control_dt!r}, {n_sub!r}")
+        self._dt_c = float(control_dt)
+        self._n_sub = int(n_sub)
+        self._h = self._dt_c / self._n_sub
+        if float(self.model.opt.timestep) != self._h:  # as MujocoGliderPlant.advance(dt=h)
+            self.model.opt.timestep = self._h
+        self._index = 0
+        self._psi0 = 0.0
+        self._state = np.zeros(hy.X_SIZE)
+        self._step_work = np.zeros(64)
+        # views looked up once (MjData's arrays do not move; the binding relies on it too)
+        nv = self.model.nv
+        self._qpos, self._qvel = self.data.qpos, self.data.qvel
+        w = self._work
+        self._proj = (w[0:9].reshape(3, 3), w[9:9 + 6 * nv].reshape(6, nv), w[45:51])
+        w = self._step_work
+        self._step_views = (w[0:9].reshape(3, 3), w[9:9 + 6 * nv].reshape(6, nv), w[45:51])
+        self._set_step_current(0)
+        self._init_state()
 
     def copy(self, share_model: bool = False) -> GliderPhysics:
         """A copy, bound to the callback like this one (else it would step without hydrodynamics)."""
         new = super().copy(share_model=share_model)
         if self._binding is not None:
-            new.bind(self._binding.params)
+            new.bind(self._binding.params.copy(), self._current, self._dt_c, self._n_sub)
+            new._index = self._index
+            new._psi0 = self._psi0
+            new._state[:] = self._state
+            new._set_step_current(self._index)
         return new
 
+    def _set_step_current(self, i: int) -> None:
+        assert self._binding is not None
+        row = self._current[min(i, self._current.shape[0] - 1)]
+        hy.set_current(self._binding.row, self._binding.params, row[0], row[1])
+
+    def _init_state(self) -> None:
+        """The plant's projection after reset: psi from the set heading, heave work zero."""
+        x = self._state
+        x[:] = 0.0
+        x[3] = self._psi0
+        nv = self.model.nv
+        hy.project_state(self._kind, self.data.qpos, self.data.qvel,
+                         self._step_work[0:9].reshape(3, 3), np.zeros((6, nv)), np.zeros(6), x)
+        x[hy.X_HEAVE] = 0.0
+
+    def reset(self, keyframe_id: int | None = None) -> None:
+        """``mj_resetData`` (time 0, physics step counter 0, current of row 0), then forward."""
+        if self._binding is not None:
+            self._index = 0
+            self._psi0 = 0.0
+            self._set_step_current(0)
+        super().reset(keyframe_id)
+
+    def after_reset(self) -> None:
+        """Forward (actuation off), then start the plant projection and the heave work."""
+        super().after_reset()
+        if self._binding is not None:
+            self._init_state()
+
     def step(self, nstep: int = 1) -> None:
-        """Advance ``nstep`` physics steps with the hydrodynamic forces."""
+        """Advance ``nstep`` physics steps with the hydrodynamic forces, as the plants do.
+
+        Each step is one dm-control ``Physics.step`` (a MuJoCo warning raises
+        ``PhysicsError``), preceded by the clock and the current and followed by the
+        projection (:meth:`plant_state`).
+        """
+        if self._binding is None:
+            with hy.passive_forces():
+                super().step(nstep)
+            return
+        row, par = self._binding.row, self._binding.params
+        data, x, cur = self.data, self._state, self._current
+        qpos, qvel = self._qpos, self._qvel
+        rot, tmat, nu6 = self._step_views
+        dt_c, n_sub, h = self._dt_c, self._n_sub, self._h
+        physics_step = super().step
         with hy.passive_forces():
-            super().step(nstep)
+            for _ in range(nstep):
+                i = self._index
+                data.time = (i // n_sub) * dt_c + (i % n_sub) * h
+                rate0 = _begin_physics_step(row, par, qpos, x, rot, cur, i)
+                physics_step(1)
+                _end_physics_step(par, qpos, qvel, rot, tmat, nu6, x, rate0, h)
+                self._index = i + 1
 
     def forward(self) -> None:
         """``mj_forward`` with the hydrodynamic forces."""
         with hy.passive_forces():
             super().forward()
 
+    def plant_state(self) -> np.ndarray:
+        """The MuJoCo plants' state ``[eta, nu, heave_work, roll, pitch]`` (``hy.X_SIZE``), a view.
+
+        psi is continuous (unwrapped per physics step), the heave work integrated since reset,
+        exactly as ``MujocoGliderPlant.eta()`` / ``nu()`` / ``heave_work()``.
+        """
+        return self._state
+
     def _project(self) -> np.ndarray:
-        nv = self.model.nv
-        hy.project_state(self._kind, self.data.qpos, self.data.qvel,
-                         self._work[0:9].reshape(3, 3), self._work[9:9 + 6 * nv].reshape(6, nv),
-                         self._work[45:51], self._x)
+        rot, tmat, nu6 = self._proj
+        hy.project_state(self._kind, self._qpos, self._qvel, rot, tmat, nu6, self._x)
         return self._x
 
     def eta(self) -> np.ndarray:
@@ -102,6 +236,7 @@ class GliderPhysics(dm_mujoco.Physics):
 
     def set_state_4dof(self, eta: np.ndarray, nu: np.ndarray) -> None:
         """Put the glider in a 4-DOF state (level), as the plants do."""
+        self._psi0 = float(eta[3])
         c, s = math.cos(eta[3]), math.sin(eta[3])
         vx, vy = c * nu[0] - s * nu[1], s * nu[0] + c * nu[1]
         if self._kind == hy.KIND4:
@@ -160,21 +295,90 @@ def load(scenario: Scenario | str, plant: str = "mujoco-4dof", *,
 
     ``plant`` is ``mujoco-4dof`` or ``mujoco-6dof``; ``options`` / ``option_overrides`` are
     :class:`GliderOptions` fields. Raises ``UnrepresentableParams`` as the plants do.
+    The scenario's ocean current acts as on the plants (module doc).
     """
     if isinstance(scenario, str):
         scenario, _ = resolve_scenario(scenario)
     if plant not in SCENES:
         raise ConfigError(f"unknown task plant '{plant}': expected one of {', '.join(SCENES)}")
-    if scenario.current.enabled:
-        raise ConfigError(f"scenario {scenario.name}: the dm-control task does not model an ocean "
-                          "current yet; use the plants through `auv-testbed run` instead")
     opts = replace(options or GliderOptions(), **option_overrides)
     build = build_glider(vehicle, SCENES[plant], options=opts, timestep=scenario.physics_dt_s,
                          disturbance=scenario.disturbance_table(),
                          disturbance_body=scenario.disturbance.frame == "body", plant_name=plant)
     physics = GliderPhysics.from_model(dm_core.MjModel(build.model))
-    physics.bind(build.params)
+    physics.bind(build.params, scenario.current_samples(), scenario.control_dt_s,
+                 scenario.n_substeps)
     task = TrackReference(scenario, random=random)
     return control.Environment(
         physics, task, time_limit=scenario.duration_s if time_limit is None else time_limit,
         control_timestep=scenario.control_dt_s, legacy_step=False)
+
+
+def run_closed_loop(spec: runner.RunSpec) -> Trajectory:
+    """The closed loop of ``spec`` driven through the dm-control environment of :func:`load`.
+
+    ``spec`` is a ``runner.RunSpec`` with plant ``mujoco-4dof`` or ``mujoco-6dof`` and any
+    controller of ``runner.CONTROLLERS``. Per control step k (t = k dt_c): read the plant
+    projection of the physics (:meth:`GliderPhysics.plant_state`), check it, evaluate the
+    reference, ``tau = controller.step(...)``, record, ``env.step(tau)``. Returns the
+    :class:`Trajectory` of ``runner.run_stepwise`` (same bookkeeping, divergence checks, heave
+    invariant, disturbance, ``roll`` / ``pitch`` extras on the 6-DOF plant), equal to
+    ``runner.run(spec, stepwise=True)``. A ``PhysicsError`` of dm-control (a MuJoCo warning)
+    ends the run as ``diverged`` with cause ``"MuJoCo physics error: ..."``; the samples
+    recorded before it are kept.
+    """
+    if spec.plant not in SCENES:
+        raise ConfigError(f"run_closed_loop drives the dm-control task: plant must be one of "
+                          f"{', '.join(SCENES)}, got '{spec.plant}'")
+    if spec.controller not in runner.CONTROLLERS:
+        raise ConfigError(f"unknown controller '{spec.controller}': expected one of "
+                          f"{', '.join(runner.CONTROLLERS)}")
+    sc = spec.scenario
+    env = load(sc, spec.plant, vehicle=spec.vehicle, time_limit=math.inf, **spec.plant_options)
+    controller = runner.CONTROLLERS[spec.controller](spec, runner.nominal_model(spec))
+    physics: GliderPhysics = env.physics
+    n_steps = sc.n_control_steps
+    rec = runner._Recorder(n_steps + 1)
+    limits = np.array([sc.limits.position_m, sc.limits.velocity, sc.limits.weight_norm])
+    ref = sc.reference_table()
+    eta_d = np.zeros(4)
+    eta_d_dot = np.zeros(4)
+    xbuf = np.zeros(STATE_SIZE)
+    env.reset()
+    x = physics.plant_state()
+    controller.reset(x[0:4], x[4:8])
+    six = physics.model.nv == 6
+    roll = np.zeros(n_steps + 1)
+    pitch = np.zeros(n_steps + 1)
+    dt_c = sc.control_dt_s
+    step, diagnostics, env_step = controller.step, controller.diagnostics, env.step
+    begin, record = fast.begin_step, fast.record_step
+    n, cause, physics_error = n_steps + 1, fast.OK, ""
+    for k in range(n_steps + 1):
+        t = k * dt_c
+        xbuf[0:STATE_SIZE] = x[0:STATE_SIZE]
+        code = begin(t, xbuf, limits, ref, eta_d, eta_d_dot)
+        if code == fast.OK:
+            tau = step(t, xbuf[0:4], xbuf[4:8], eta_d, eta_d_dot)
+            code = record(k, xbuf, tau, diagnostics(), eta_d, eta_d_dot, limits, rec.x, rec.tau,
+                          rec.diag, rec.ref)
+        if code != fast.OK:
+            n, cause = k, code
+            break
+        if six:
+            roll[k] = x[hy.X_ROLL]
+            pitch[k] = x[hy.X_PITCH]
+        if k == n_steps:
+            break
+        try:
+            env_step(tau)
+        except control.PhysicsError as exc:
+            n = k + 1
+            physics_error = f"MuJoCo physics error: {exc} at t = {n * dt_c:.3f} s"
+            break
+    rec.dist[:n] = runner.disturbance_samples(sc, np.arange(n) * dt_c, rec.x[:n, 3])
+    extra = {"roll": roll, "pitch": pitch} if six else None
+    trajectory = rec.trajectory(sc, spec.vehicle, n, cause, extra)
+    if physics_error:
+        trajectory.status, trajectory.cause = "diverged", physics_error
+    return trajectory

@@ -208,3 +208,18 @@ def test_pid_gains_from_a_file_change_the_run(tmp_path: Path) -> None:
     bad = cli("run", "--scenario", str(sc), "--params", "paper-corrected", "--gains", "paper-text",
               "--controller", "pid", "--out", str(tmp_path / "bad"), "--pid-gains", "fast-pid")
     _assert_one_line_error(bad, "unknown PID gain set 'fast-pid'")
+
+
+def test_run_via_dm_control_gives_the_same_metrics(tmp_path: Path) -> None:
+    sc = _short_scenario(tmp_path)
+    metrics = []
+    for name, extra in (("direct", []), ("dm", ["--via-dm-control"])):
+        out = tmp_path / name
+        res = cli("run", "--scenario", str(sc), "--params", "paper-corrected", "--gains", "paper-text",
+                  "--controller", "adaptive-hsmc", "--plant", "mujoco-4dof", "--out", str(out), *extra)
+        assert res.returncode == 0, res.stderr
+        metrics.append(json.loads((out / "metrics.json").read_text()))
+    assert metrics[0] == metrics[1]
+    bad = cli("run", "--scenario", str(sc), "--params", "paper-corrected", "--gains", "paper-text",
+              "--controller", "pid", "--out", str(tmp_path / "x"), "--via-dm-control")
+    _assert_one_line_error(bad, "--via-dm-control needs a MuJoCo plant")

@@ -69,3 +69,4 @@ def test_closed_loop_at_most_3x_bare_stepping():
         loop.append(time.perf_counter() - t0)
     assert traj.status == "ok"
     assert min(loop) <= 3.0 * min(bare), (min(loop), min(bare))
+
