@@ -130,8 +130,8 @@ def run(spec: RunSpec, *, stepwise: bool = False, via_dm_control: bool = False) 
     return run_stepwise(spec.scenario, plant, controller, spec.vehicle)
 
 
-class _Recorder:
-    """Preallocated full-rate arrays of a run."""
+class Recorder:
+    """Preallocated full-rate arrays of a run, shared by every closed-loop path."""
 
     def __init__(self, n: int) -> None:
         self.x = np.zeros((n, STATE_SIZE))
@@ -142,6 +142,7 @@ class _Recorder:
 
     def trajectory(self, scenario: Scenario, vehicle: VehicleParams, n: int, cause: int,
                    extra: dict[str, np.ndarray] | None = None) -> Trajectory:
+        """The first ``n`` samples as a :class:`Trajectory`; ``cause`` is a divergence code."""
         x = self.x[:n]
         return Trajectory(
             t=np.arange(n) * scenario.control_dt_s,
@@ -179,7 +180,7 @@ def _run_fast(spec: RunSpec) -> Trajectory:
     oa = observer_arrays(spec.observer, nominal.g2)
     ost = initial_state(spec.observer, np.array(sc.nu0[2:4]), np.random.default_rng(sc.seed))
     n_steps = sc.n_control_steps
-    rec = _Recorder(n_steps + 1)
+    rec = Recorder(n_steps + 1)
     limits = np.array([sc.limits.position_m, sc.limits.velocity, sc.limits.weight_norm])
     n, cause = fast.simulate_hsmc_analytic(
         plant.arrays, nominal.f2_printed, hsmc, oa, ost, use_observer,  # type: ignore[attr-defined]
@@ -195,7 +196,7 @@ def run_stepwise(scenario: Scenario, plant: Plant, controller: Controller,
     """The generic loop: one controller call and one ``plant.advance`` per control step."""
     sc = scenario
     n_steps = sc.n_control_steps
-    rec = _Recorder(n_steps + 1)
+    rec = Recorder(n_steps + 1)
     limits = np.array([sc.limits.position_m, sc.limits.velocity, sc.limits.weight_norm])
     ref = sc.reference_table()
     eta_d = np.zeros(4)

@@ -338,7 +338,7 @@ def run_closed_loop(spec: runner.RunSpec) -> Trajectory:
     controller = runner.CONTROLLERS[spec.controller](spec, runner.nominal_model(spec))
     physics: GliderPhysics = env.physics
     n_steps = sc.n_control_steps
-    rec = runner._Recorder(n_steps + 1)
+    rec = runner.Recorder(n_steps + 1)
     limits = np.array([sc.limits.position_m, sc.limits.velocity, sc.limits.weight_norm])
     ref = sc.reference_table()
     eta_d = np.zeros(4)
