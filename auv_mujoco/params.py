@@ -359,11 +359,6 @@ def to_dict(params: Any) -> dict[str, Any]:
     return asdict(params)
 
 
-def describe_fields(kind: type[Any]) -> list[tuple[str, str, str]]:
-    """(name, unit, source) of every field: the provenance table of a parameter class."""
-    return [(f.name, f.metadata["unit"], f.metadata["source"]) for f in fields(kind)]
-
-
 def _tuplify(value: Any) -> Any:
     if isinstance(value, list):
         return tuple(_tuplify(v) for v in value)
