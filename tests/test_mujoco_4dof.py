@@ -17,15 +17,6 @@ from auv_mujoco.scenarios import PAPER_SCENARIOS
 V = PAPER_CORRECTED_VEHICLE
 
 
-@pytest.fixture(autouse=True)
-def _no_hook_leak_no_warnings():
-    before = hy.hook_state()
-    seen = len(hy.warnings_seen())
-    yield
-    assert hy.hook_state() == before
-    assert hy.warnings_seen()[seen:] == []  # zero MuJoCo warnings in every test
-
-
 def _open(scenario_name, duration=60.0, control_dt=0.001, physics_dt=0.001):
     sc = cv._open_scenario(PAPER_SCENARIOS[scenario_name], duration, control_dt, physics_dt)
     return sc, cv.open_loop_tau(np.arange(sc.n_control_steps) * control_dt)

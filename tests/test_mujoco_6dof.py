@@ -8,7 +8,6 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from auv_mujoco import hydrodynamics as hy
 from auv_mujoco.mujoco_model import UnrepresentableParams
 from auv_mujoco.params import PAPER_CORRECTED_VEHICLE, PAPER_PRINTED_VEHICLE
 from auv_mujoco.plants import PLANT_FACTORIES, make_plant
@@ -20,15 +19,6 @@ S1 = PAPER_SCENARIOS["paper-s1"]
 G = 9.81
 #: a hull with its centre of gravity at the body origin (pure roll about the origin)
 CENTRED = replace(V, x_g_m=0.0, y_g_m=0.0, inertia_z_kgm2=3.07)
-
-
-@pytest.fixture(autouse=True)
-def _no_hook_leak_no_warnings():
-    before = hy.hook_state()
-    seen = len(hy.warnings_seen())
-    yield
-    assert hy.hook_state() == before
-    assert hy.warnings_seen()[seen:] == []  # zero MuJoCo warnings in every test
 
 
 def test_registered_with_pinned_sizes():

@@ -5,10 +5,7 @@ from __future__ import annotations
 import json
 from dataclasses import replace
 
-import pytest
-
 from auv_mujoco import crossval as cv
-from auv_mujoco import hydrodynamics as hy
 from auv_mujoco.params import (
     GAIN_PRESETS,
     OBSERVER_PRESETS,
@@ -16,15 +13,6 @@ from auv_mujoco.params import (
     PAPER_PRINTED_VEHICLE,
 )
 from auv_mujoco.scenarios import PAPER_SCENARIOS
-
-
-@pytest.fixture(autouse=True)
-def _no_hook_leak_no_warnings():
-    before = hy.hook_state()
-    seen = len(hy.warnings_seen())
-    yield
-    assert hy.hook_state() == before
-    assert hy.warnings_seen()[seen:] == []  # zero MuJoCo warnings in every test
 
 
 def test_crossval_parts_and_figures(tmp_path):

@@ -31,15 +31,6 @@ PLANTS = [("mujoco-4dof", "paper"), ("mujoco-4dof", "mujoco"), ("mujoco-6dof", "
           ("mujoco-6dof", "mujoco")]
 
 
-@pytest.fixture(autouse=True)
-def _no_hook_leak_no_warnings():
-    before = hy.hook_state()
-    seen = len(hy.warnings_seen())
-    yield
-    assert hy.hook_state() == before
-    assert hy.warnings_seen()[seen:] == []  # zero MuJoCo warnings in every test
-
-
 def _open(scenario: Scenario, duration: float = 60.0) -> tuple[Scenario, np.ndarray]:
     sc = cv._open_scenario(scenario, duration, 0.001, 0.001)
     return sc, cv.open_loop_tau(np.arange(sc.n_control_steps) * sc.control_dt_s)

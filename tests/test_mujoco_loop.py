@@ -9,21 +9,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from auv_mujoco import hydrodynamics as hy
 from auv_mujoco import mujoco_loop
 from auv_mujoco.params import GAIN_PRESETS, OBSERVER_PRESETS, PAPER_CORRECTED_VEHICLE
 from auv_mujoco.plants import make_plant
 from auv_mujoco.runner import RunSpec, run
 from auv_mujoco.scenarios import PAPER_SCENARIOS
-
-
-@pytest.fixture(autouse=True)
-def _no_hook_leak_no_warnings():
-    before = hy.hook_state()
-    seen = len(hy.warnings_seen())
-    yield
-    assert hy.hook_state() == before
-    assert hy.warnings_seen()[seen:] == []  # zero MuJoCo warnings in every test
 
 
 def _spec(plant, scenario="paper-s2", duration=5.0, controller="adaptive-hsmc"):

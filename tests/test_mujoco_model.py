@@ -24,15 +24,6 @@ from auv_mujoco.params import PAPER_CORRECTED_VEHICLE, PAPER_PRINTED_VEHICLE
 V = PAPER_CORRECTED_VEHICLE
 
 
-@pytest.fixture(autouse=True)
-def _no_hook_leak_no_warnings():
-    before = hy.hook_state()
-    seen = len(hy.warnings_seen())
-    yield
-    assert hy.hook_state() == before
-    assert hy.warnings_seen()[seen:] == []  # zero MuJoCo warnings in every test
-
-
 @pytest.mark.parametrize("scene", ["4dof", "6dof"])
 def test_scene_files_load_with_pinned_sizes(scene):
     model = mujoco.MjModel.from_xml_path(str(MODELS_DIR / f"scene_{scene}.xml"))

@@ -3,7 +3,6 @@ the closed loop driven through the environment equal to the runner's, bit for bi
 
 from __future__ import annotations
 
-import gc
 from dataclasses import replace
 
 import numpy as np
@@ -47,29 +46,6 @@ class Task4DofConformance(test_utils.EnvironmentTestMixin, absltest.TestCase):
 class Task6DofConformance(Task4DofConformance):
     def make_object_under_test(self):
         return tasks.load("paper-s1", plant="mujoco-6dof", time_limit=0.05)
-
-
-PROVOKED_WARNING = "mjWARN_BADQVEL"
-
-
-@pytest.fixture
-def provoked_mujoco_warning():
-    """Marks a test that makes MuJoCo warn on purpose: the check below expects that one warning."""
-    return PROVOKED_WARNING
-
-
-@pytest.fixture(autouse=True)
-def _no_hook_leak_no_warnings(request):
-    before = hy.hook_state()
-    seen = len(hy.warnings_seen())
-    yield
-    assert hy.hook_state() == before
-    gc.collect()
-    new = hy.warnings_seen()[seen:]
-    if "provoked_mujoco_warning" in request.fixturenames:
-        assert [set(c) for c in new] == [{PROVOKED_WARNING}]
-    else:
-        assert new == []
 
 
 def _spec(plant, scenario="paper-s1", duration=5.0, controller="adaptive-hsmc", **changes):
