@@ -170,17 +170,16 @@ def _cmd_run(args: argparse.Namespace) -> int:
     spec = RunSpec(scenario=scenario, vehicle=vehicle, gains=gains, observer=observer,
                    controller=args.controller, plant=args.plant, pid_gains=pid, smc_gains=smc,
                    sources=sources)
-    tmp = prepare_output_dir(args.out)
-    record_tmp = None
+    if args.via_dm_control and not args.plant.startswith("mujoco"):
+        raise ConfigError(f"--via-dm-control needs a MuJoCo plant, not '{args.plant}'")
     if args.record is not None:
         if args.record.suffix != ".rrd":
             raise ConfigError(f"--record {args.record}: the file name must end in .rrd")
         if not args.record.absolute().parent.is_dir():
             raise ConfigError(f"cannot write recording {args.record}: no such directory")
-        record_tmp = tmp / "recording.rrd"
+    tmp = prepare_output_dir(args.out)
+    record_tmp = None if args.record is None else tmp / "recording.rrd"
     try:
-        if args.via_dm_control and not args.plant.startswith("mujoco"):
-            raise ConfigError(f"--via-dm-control needs a MuJoCo plant, not '{args.plant}'")
         result = execute(spec, via_dm_control=args.via_dm_control)
         write_run(tmp, result, recording=record_tmp, figures=args.figures)
         if record_tmp is not None:

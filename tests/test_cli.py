@@ -223,3 +223,25 @@ def test_run_via_dm_control_gives_the_same_metrics(tmp_path: Path) -> None:
     bad = cli("run", "--scenario", str(sc), "--params", "paper-corrected", "--gains", "paper-text",
               "--controller", "pid", "--out", str(tmp_path / "x"), "--via-dm-control")
     _assert_one_line_error(bad, "--via-dm-control needs a MuJoCo plant")
+
+
+@pytest.mark.parametrize(("record", "needle"), [("x.txt", "must end in .rrd"),
+                                                 ("missing/dir/x.rrd", "no such directory")])
+def test_bad_record_path_leaves_nothing(tmp_path: Path, record: str, needle: str) -> None:
+    before = sorted(p.name for p in tmp_path.iterdir())
+    res = cli("run", "--scenario", "paper-s1", "--params", "paper-corrected", "--gains", "paper-text",
+              "--controller", "ideal-hsmc", "--out", str(tmp_path / "out"),
+              "--record", str(tmp_path / record))
+    _assert_one_line_error(res, needle)
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_run_record_and_figures(tmp_path: Path) -> None:
+    out, rrd = tmp_path / "run", tmp_path / "run.rrd"
+    res = cli("run", "--scenario", str(_short_scenario(tmp_path)), "--params", "paper-corrected",
+              "--gains", "paper-text", "--controller", "adaptive-hsmc", "--out", str(out),
+              "--record", str(rrd), "--figures")
+    assert res.returncode == 0, res.stderr
+    assert rrd.stat().st_size > 10_000 and not (out / "recording.rrd").exists()
+    assert (out / "figures" / "response.png").stat().st_size > 10_000
+    assert (out / "figures" / "response.svg").exists()
