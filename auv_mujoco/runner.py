@@ -31,7 +31,7 @@ from auv_mujoco.params import (
     VehicleParams,
 )
 from auv_mujoco.plants import make_plant
-from auv_mujoco.plants.base import Plant
+from auv_mujoco.plants.base import Plant, PlantFailure
 from auv_mujoco.scenarios import Scenario
 from auv_mujoco.trajectory import Trajectory
 from controllers.baselines import BodyFramePID, ConventionalSMC
@@ -141,8 +141,11 @@ class Recorder:
         self.dist = np.zeros((n, 2))
 
     def trajectory(self, scenario: Scenario, vehicle: VehicleParams, n: int, cause: int,
-                   extra: dict[str, np.ndarray] | None = None) -> Trajectory:
-        """The first ``n`` samples as a :class:`Trajectory`; ``cause`` is a divergence code."""
+                   extra: dict[str, np.ndarray] | None = None, failure: str = "") -> Trajectory:
+        """The first ``n`` samples as a :class:`Trajectory`.
+
+        ``cause`` is a divergence code; ``failure`` (a plant's own message) overrides it.
+        """
         x = self.x[:n]
         return Trajectory(
             t=np.arange(n) * scenario.control_dt_s,
@@ -157,8 +160,8 @@ class Recorder:
             w_norm=self.diag[:n, 6].copy(),
             phi=heave_invariant(vehicle, x[:, 2], x[:, 4], x[:, 6], x[:, 8]),
             disturbance=self.dist[:n].copy(),
-            status="ok" if cause == fast.OK else "diverged",
-            cause=_cause_text(cause, n, scenario),
+            status="ok" if cause == fast.OK and not failure else "diverged",
+            cause=failure or _cause_text(cause, n, scenario),
             extra={k: v[:n].copy() for k, v in (extra or {}).items()},
         )
 
@@ -212,7 +215,7 @@ def run_stepwise(scenario: Scenario, plant: Plant, controller: Controller,
     eta_of, nu_of, work_of, advance = plant.eta, plant.nu, plant.heave_work, plant.advance
     step, diagnostics = controller.step, controller.diagnostics
     begin, record = fast.begin_step, fast.record_step
-    n, cause = n_steps + 1, fast.OK
+    n, cause, failure = n_steps + 1, fast.OK, ""
     for k in range(n_steps + 1):
         t = k * dt_c
         xbuf[0:4] = eta_of()
@@ -231,9 +234,13 @@ def run_stepwise(scenario: Scenario, plant: Plant, controller: Controller,
                 extra[name][k] = value
         if k == n_steps:
             break
-        advance(t, tau, n_sub, h)
+        try:
+            advance(t, tau, n_sub, h)
+        except PlantFailure as exc:
+            n, failure = k + 1, f"{exc} at t = {(k + 1) * dt_c:.3f} s"
+            break
     rec.dist[:n] = disturbance_samples(sc, np.arange(n) * dt_c, rec.x[:n, 3])
-    return rec.trajectory(sc, vehicle, n, cause, extra)
+    return rec.trajectory(sc, vehicle, n, cause, extra, failure)
 
 
 def disturbance_samples(scenario: Scenario, t: np.ndarray, psi: np.ndarray) -> np.ndarray:

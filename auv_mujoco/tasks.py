@@ -48,13 +48,12 @@ from dm_control.suite import base
 from dm_control.utils import rewards
 from numba import njit
 
-from auv_mujoco import analytic_loop as fast
 from auv_mujoco import hydrodynamics as hy
 from auv_mujoco import runner
 from auv_mujoco.errors import ConfigError
-from auv_mujoco.model4dof import STATE_SIZE
 from auv_mujoco.mujoco_model import GliderOptions, build_glider
 from auv_mujoco.params import PAPER_CORRECTED_VEHICLE, VehicleParams
+from auv_mujoco.plants.base import PlantFailure
 from auv_mujoco.scenarios import Scenario, resolve_scenario
 from auv_mujoco.signals import reference_at
 from auv_mujoco.trajectory import Trajectory
@@ -314,18 +313,66 @@ def load(scenario: Scenario | str, plant: str = "mujoco-4dof", *,
         control_timestep=scenario.control_dt_s, legacy_step=False)
 
 
+class TaskPlant:
+    """The dm-control environment of :func:`load` seen through the Plant protocol.
+
+    ``advance`` is one ``env.step(tau)`` (dm-control takes the scenario's physics substeps);
+    eta, nu and the heave work come from :meth:`GliderPhysics.plant_state`. A dm-control
+    ``PhysicsError`` (a MuJoCo warning) becomes a :class:`PlantFailure`, which the runner
+    records as a divergence.
+    """
+
+    def __init__(self, env: control.Environment, name: str) -> None:
+        self.env = env
+        self.name = name
+        self.physics: GliderPhysics = env.physics
+        self._six = self.physics.model.nv == 6
+        self._x = self.physics.plant_state()
+
+    def reset(self, eta0: np.ndarray, nu0: np.ndarray) -> None:
+        """Start an episode (the task puts the vehicle in the scenario's initial state)."""
+        self.env.reset()
+        self._x = self.physics.plant_state()
+
+    def advance(self, t: float, tau: np.ndarray, n_steps: int, dt: float) -> None:
+        """One control step of the environment with tau (N) held."""
+        try:
+            self.env.step(tau)
+        except control.PhysicsError as exc:
+            raise PlantFailure(f"MuJoCo physics error: {exc}") from None
+
+    def eta(self) -> np.ndarray:
+        """[x, y, z, psi] (psi continuous)."""
+        return self._x[0:4]
+
+    def nu(self) -> np.ndarray:
+        """[u, v, w, r], body frame."""
+        return self._x[4:8]
+
+    def heave_work(self) -> float:
+        """The heave-work integral since reset (N s)."""
+        return float(self._x[hy.X_HEAVE])
+
+    def extra_channels(self) -> dict[str, float]:
+        """Roll and pitch (rad) on the 6-DOF scene."""
+        if not self._six:
+            return {}
+        return {"roll": float(self._x[hy.X_ROLL]), "pitch": float(self._x[hy.X_PITCH])}
+
+    def disturbance(self, t: float) -> np.ndarray:
+        """Not used by the runner (it evaluates the disturbance in bulk)."""
+        raise NotImplementedError
+
+
 def run_closed_loop(spec: runner.RunSpec) -> Trajectory:
     """The closed loop of ``spec`` driven through the dm-control environment of :func:`load`.
 
     ``spec`` is a ``runner.RunSpec`` with plant ``mujoco-4dof`` or ``mujoco-6dof`` and any
-    controller of ``runner.CONTROLLERS``. Per control step k (t = k dt_c): read the plant
-    projection of the physics (:meth:`GliderPhysics.plant_state`), check it, evaluate the
-    reference, ``tau = controller.step(...)``, record, ``env.step(tau)``. Returns the
-    :class:`Trajectory` of ``runner.run_stepwise`` (same bookkeeping, divergence checks, heave
-    invariant, disturbance, ``roll`` / ``pitch`` extras on the 6-DOF plant), equal to
-    ``runner.run(spec, stepwise=True)``. A ``PhysicsError`` of dm-control (a MuJoCo warning)
-    ends the run as ``diverged`` with cause ``"MuJoCo physics error: ..."``; the samples
-    recorded before it are kept.
+    controller of ``runner.CONTROLLERS``. The runner's own stepwise loop
+    (:func:`runner.run_stepwise`) drives a :class:`TaskPlant`, so the bookkeeping, divergence
+    checks and outputs are those of every other path, and the trajectory equals
+    ``runner.run(spec, stepwise=True)``. A ``PhysicsError`` of dm-control ends the run as
+    ``diverged`` with cause ``"MuJoCo physics error: ... at t = ..."``, keeping the samples.
     """
     if spec.plant not in SCENES:
         raise ConfigError(f"run_closed_loop drives the dm-control task: plant must be one of "
@@ -333,52 +380,7 @@ def run_closed_loop(spec: runner.RunSpec) -> Trajectory:
     if spec.controller not in runner.CONTROLLERS:
         raise ConfigError(f"unknown controller '{spec.controller}': expected one of "
                           f"{', '.join(runner.CONTROLLERS)}")
-    sc = spec.scenario
-    env = load(sc, spec.plant, vehicle=spec.vehicle, time_limit=math.inf, **spec.plant_options)
+    env = load(spec.scenario, spec.plant, vehicle=spec.vehicle, time_limit=math.inf,
+               **spec.plant_options)
     controller = runner.CONTROLLERS[spec.controller](spec, runner.nominal_model(spec))
-    physics: GliderPhysics = env.physics
-    n_steps = sc.n_control_steps
-    rec = runner.Recorder(n_steps + 1)
-    limits = np.array([sc.limits.position_m, sc.limits.velocity, sc.limits.weight_norm])
-    ref = sc.reference_table()
-    eta_d = np.zeros(4)
-    eta_d_dot = np.zeros(4)
-    xbuf = np.zeros(STATE_SIZE)
-    env.reset()
-    x = physics.plant_state()
-    controller.reset(x[0:4], x[4:8])
-    six = physics.model.nv == 6
-    roll = np.zeros(n_steps + 1)
-    pitch = np.zeros(n_steps + 1)
-    dt_c = sc.control_dt_s
-    step, diagnostics, env_step = controller.step, controller.diagnostics, env.step
-    begin, record = fast.begin_step, fast.record_step
-    n, cause, physics_error = n_steps + 1, fast.OK, ""
-    for k in range(n_steps + 1):
-        t = k * dt_c
-        xbuf[0:STATE_SIZE] = x[0:STATE_SIZE]
-        code = begin(t, xbuf, limits, ref, eta_d, eta_d_dot)
-        if code == fast.OK:
-            tau = step(t, xbuf[0:4], xbuf[4:8], eta_d, eta_d_dot)
-            code = record(k, xbuf, tau, diagnostics(), eta_d, eta_d_dot, limits, rec.x, rec.tau,
-                          rec.diag, rec.ref)
-        if code != fast.OK:
-            n, cause = k, code
-            break
-        if six:
-            roll[k] = x[hy.X_ROLL]
-            pitch[k] = x[hy.X_PITCH]
-        if k == n_steps:
-            break
-        try:
-            env_step(tau)
-        except control.PhysicsError as exc:
-            n = k + 1
-            physics_error = f"MuJoCo physics error: {exc} at t = {n * dt_c:.3f} s"
-            break
-    rec.dist[:n] = runner.disturbance_samples(sc, np.arange(n) * dt_c, rec.x[:n, 3])
-    extra = {"roll": roll, "pitch": pitch} if six else None
-    trajectory = rec.trajectory(sc, spec.vehicle, n, cause, extra)
-    if physics_error:
-        trajectory.status, trajectory.cause = "diverged", physics_error
-    return trajectory
+    return runner.run_stepwise(spec.scenario, TaskPlant(env, spec.plant), controller, spec.vehicle)

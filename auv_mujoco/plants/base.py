@@ -7,6 +7,13 @@ from typing import Protocol
 import numpy as np
 
 
+class PlantFailure(RuntimeError):
+    """The plant could not take its step (e.g. MuJoCo raised a physics error).
+
+    The runner ends the run as ``diverged`` with this message and the time, keeping the data.
+    """
+
+
 class Plant(Protocol):
     """A simulated vehicle advanced in fixed physics steps with the control force held.
 
