@@ -37,25 +37,30 @@ from __future__ import annotations
 
 import collections
 import math
+import os
 from dataclasses import replace
 from typing import Any
 
-import numpy as np
-from dm_control import mujoco as dm_mujoco
-from dm_control.mujoco.wrapper import core as dm_core
-from dm_control.rl import control
-from dm_control.suite import base
-from dm_control.utils import rewards
-from numba import njit
+# No rendering here: without a display dm-control would try (and warn about) an OpenGL context.
+# A user who wants rendering sets MUJOCO_GL before importing this module.
+os.environ.setdefault("MUJOCO_GL", "disable")
 
-from auv_mujoco import hydrodynamics as hy
-from auv_mujoco import runner
-from auv_mujoco.errors import ConfigError
-from auv_mujoco.mujoco_model import GliderOptions, build_glider
-from auv_mujoco.params import PAPER_CORRECTED_VEHICLE, VehicleParams
-from auv_mujoco.plants.base import PlantFailure
-from auv_mujoco.scenarios import Scenario, resolve_scenario
-from auv_mujoco.signals import reference_at
+import numpy as np  # noqa: E402
+from dm_control import mujoco as dm_mujoco  # noqa: E402
+from dm_control.mujoco.wrapper import core as dm_core  # noqa: E402
+from dm_control.rl import control  # noqa: E402
+from dm_control.suite import base  # noqa: E402
+from dm_control.utils import rewards  # noqa: E402
+from numba import njit  # noqa: E402
+
+from auv_mujoco import hydrodynamics as hy  # noqa: E402
+from auv_mujoco import runner  # noqa: E402
+from auv_mujoco.errors import ConfigError  # noqa: E402
+from auv_mujoco.mujoco_model import GliderOptions, build_glider  # noqa: E402
+from auv_mujoco.params import PAPER_CORRECTED_VEHICLE, VehicleParams  # noqa: E402
+from auv_mujoco.plants.base import PlantFailure  # noqa: E402
+from auv_mujoco.scenarios import Scenario, resolve_scenario  # noqa: E402
+from auv_mujoco.signals import reference_at  # noqa: E402
 from auv_mujoco.trajectory import Trajectory
 
 SCENES = {"mujoco-4dof": "4dof", "mujoco-6dof": "6dof"}
