@@ -13,7 +13,6 @@ import hashlib
 import itertools
 import json
 import math
-import tomllib
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
@@ -21,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from auv_mujoco import params as P
-from auv_mujoco.errors import ConfigError
+from auv_mujoco.errors import ConfigError, read_toml
 from auv_mujoco.runner import CONTROLLERS, RunSpec
 from auv_mujoco.scenarios import DOF_NAMES, DisturbanceAxis, Scenario, resolve_scenario
 
@@ -197,15 +196,7 @@ _TOP = {"name", "scenario", "params", "gains", "observer", "pid_gains", "smc_gai
 def load_campaign(path: Path) -> CampaignSpec:
     """Read and validate a campaign file; every error names the file and the field."""
     where = str(path)
-    try:
-        with path.open("rb") as fh:
-            raw = tomllib.load(fh)
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such campaign file") from None
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read: {exc.strerror}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{path}: malformed TOML: {exc}") from None
+    raw = read_toml(path, "campaign")
     return campaign_from_mapping(raw, where)
 
 

@@ -1,5 +1,11 @@
 """Errors that the command line reports as one line on stderr with exit code 2."""
 
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Any
+
 
 class ConfigError(ValueError):
     """Bad user input: an unknown name, a malformed file, a non-physical value, a bad path.
@@ -21,3 +27,19 @@ class UnrepresentableParams(ConfigError):  # noqa: N818 - the name runs record
         self.plant = plant
         self.reasons = list(reasons)
         super().__init__(f"plant {plant} cannot represent this vehicle: " + "; ".join(reasons))
+
+
+def read_toml(path: Path, what: str) -> dict[str, Any]:
+    """Parse the TOML file ``path``; a missing, unreadable or malformed file is a ConfigError.
+
+    ``what`` names the kind of file in the message (e.g. ``"scenario"``).
+    """
+    try:
+        with path.open("rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such {what} file") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read: {exc.strerror}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: malformed TOML: {exc}") from None

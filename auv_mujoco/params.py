@@ -22,12 +22,11 @@ A user set is a TOML file with the same field names as the dataclass; an optiona
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any, TypeVar
 
-from auv_mujoco.errors import ConfigError
+from auv_mujoco.errors import ConfigError, read_toml
 
 
 def _p(unit: str, source: str, **extra: Any) -> Any:
@@ -312,15 +311,7 @@ def resolve(kind: type[T], name_or_path: str) -> tuple[T, str]:
 
 def from_toml(kind: type[T], path: Path) -> T:
     """Read a parameter set from a TOML file (same field names, optional ``base`` preset)."""
-    try:
-        with path.open("rb") as fh:
-            table = tomllib.load(fh)
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such {_label(kind)} file") from None
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read: {exc.strerror}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{path}: malformed TOML: {exc}") from None
+    table = read_toml(path, _label(kind))
     return from_mapping(kind, table, where=str(path))
 
 

@@ -10,14 +10,13 @@ Depth is ``-z`` (world z up): the paper's "sink 5 m" is ``z_d = -5``.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from auv_mujoco.errors import ConfigError
+from auv_mujoco.errors import ConfigError, read_toml
 
 DOF_NAMES = ("x", "y", "z", "psi")
 HALF_PI = math.pi / 2.0
@@ -272,15 +271,7 @@ def resolve_scenario(name_or_path: str) -> tuple[Scenario, str]:
             f"unknown scenario '{name_or_path}': expected one of "
             f"{', '.join(PAPER_SCENARIOS)} or a .toml file"
         )
-    try:
-        with path.open("rb") as fh:
-            table = tomllib.load(fh)
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such scenario file") from None
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read: {exc.strerror}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{path}: malformed TOML: {exc}") from None
+    table = read_toml(path, "scenario")
     return scenario_from_mapping(table, where=str(path), default_name=path.stem), f"file:{path}"
 
 
